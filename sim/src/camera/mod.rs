@@ -140,7 +140,14 @@ impl Camera {
         let building = meshes
             .iter()
             .enumerate()
-            .map(|(i, m)| GpuMesh::new(&renderer.gpu, m, i != mesh::Pass::Sky as usize))
+            .map(|(i, m)| {
+                GpuMesh::new(
+                    &renderer.gpu,
+                    m,
+                    i != mesh::Pass::Sky as usize,
+                    i != mesh::Pass::Glass as usize,
+                )
+            })
             .collect();
         let movable = upload_movables(&renderer, &movable);
         Ok(Camera {
@@ -233,7 +240,9 @@ impl Camera {
                 .map(|(s, _)| ViewSetup {
                     uniform: s.uniform,
                     planes: s.planes,
+                    unit_planes: s.unit_planes,
                     visible: s.visible.clone(),
+                    cull_triangles: s.cull_triangles,
                 })
                 .collect();
             let pixels = self.renderer.render(&only, &list)?;
@@ -278,7 +287,7 @@ impl Camera {
         }
         if self.state.2 != c.people {
             let mesh = scene_mesh::people(&ctx, &self.light, &c.people);
-            self.people = GpuMesh::new(&self.renderer.gpu, &mesh, true);
+            self.people = GpuMesh::new(&self.renderer.gpu, &mesh, true, true);
             self.state.2 = c.people.clone();
         }
     }
@@ -330,11 +339,17 @@ impl Camera {
             ],
             misc: [self.scene.ceiling_height_m, backdrop, 0.0, 0.3],
         };
+        let planes = frustum_planes(&view_proj);
         (
             ViewSetup {
                 uniform,
-                planes: frustum_planes(&view_proj),
+                planes,
+                unit_planes: planes.map(|p| {
+                    let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt().max(1e-12);
+                    p.map(|v| v / l)
+                }),
                 visible: None,
+                cull_triangles: p.occlusion_culling,
             },
             rng,
         )
@@ -360,8 +375,8 @@ const DETAIL_M: f32 = 4.0;
 
 fn upload_movables(r: &Renderer, (near, far): &(Mesh, Mesh)) -> [Option<GpuMesh>; 2] {
     [
-        GpuMesh::ranged(&r.gpu, near, true, 0.0..DETAIL_M),
-        GpuMesh::ranged(&r.gpu, far, true, DETAIL_M..f32::INFINITY),
+        GpuMesh::ranged(&r.gpu, near, true, true, 0.0..DETAIL_M),
+        GpuMesh::ranged(&r.gpu, far, true, true, DETAIL_M..f32::INFINITY),
     ]
 }
 

@@ -94,8 +94,9 @@ pub struct CameraParams {
     /// Most views rendered in one submit (one atlas, one readback).
     #[serde(default = "default_batch")]
     pub max_views_per_submit: u32,
-    /// Whether geometry hidden behind walls is culled before drawing (the same pixels, less
-    /// work; off only to check that).
+    /// Whether geometry hidden behind walls, and triangles facing away or outside the view,
+    /// are culled on the CPU before drawing (the same pixels, less work; off only to check
+    /// that: then every chunk in the view frustum is drawn whole).
     #[serde(default = "default_true")]
     pub occlusion_culling: bool,
 }

@@ -4,7 +4,7 @@
 
 use super::atlas::Atlas;
 use super::gpu::Gpu;
-use super::math::{box_in_frustum, Mat4};
+use super::math::{box_in_frustum, cross, dot, normalize, sub, Mat4, Vec3};
 use super::mesh::{Chunk, Mesh};
 use super::params::FilterSide;
 use super::pipelines::Pipelines;
@@ -34,8 +34,12 @@ pub struct ViewSetup {
     pub uniform: ViewUniform,
     /// Frustum planes (world), inside ≥ 0.
     pub planes: [[f32; 4]; 6],
+    /// The same planes scaled to unit normals (distances in metres).
+    pub unit_planes: [[f32; 4]; 6],
     /// Bit set of the chunks that may be seen from the view's position (`None`: all).
     pub visible: Option<Vec<u64>>,
+    /// Whether single triangles are culled too (facing away, outside the frustum).
+    pub cull_triangles: bool,
 }
 
 /// A mesh: vertices in a GPU buffer, indices kept on the CPU by chunk (each view's visible
@@ -44,16 +48,21 @@ pub struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: Vec<u32>,
     chunks: Vec<Chunk>,
+    /// Each triangle's corners and plane, for culling on the CPU.
+    tris: Vec<CullTri>,
     /// Whether occlusion culling applies (not to the backdrop, always seen through openings).
     occludable: bool,
+    /// Whether the pipeline culls back faces (so the CPU may drop them first).
+    one_sided: bool,
     /// Distances from the camera (to a chunk's centre, metres) at which the mesh is drawn.
     range_m: std::ops::Range<f32>,
 }
 
 impl GpuMesh {
-    /// Uploads `mesh`; `None` when it has no triangles.
-    pub fn new(gpu: &Gpu, mesh: &Mesh, occludable: bool) -> Option<GpuMesh> {
-        GpuMesh::ranged(gpu, mesh, occludable, 0.0..f32::INFINITY)
+    /// Uploads `mesh`, drawn by a pipeline that culls back faces when `one_sided`; `None`
+    /// when it has no triangles.
+    pub fn new(gpu: &Gpu, mesh: &Mesh, occludable: bool, one_sided: bool) -> Option<GpuMesh> {
+        GpuMesh::ranged(gpu, mesh, occludable, one_sided, 0.0..f32::INFINITY)
     }
 
     /// Uploads `mesh`, drawn only where a chunk's centre lies `range_m` from the camera.
@@ -61,6 +70,7 @@ impl GpuMesh {
         gpu: &Gpu,
         mesh: &Mesh,
         occludable: bool,
+        one_sided: bool,
         range_m: std::ops::Range<f32>,
     ) -> Option<GpuMesh> {
         if mesh.indices.is_empty() {
@@ -77,13 +87,22 @@ impl GpuMesh {
             vertices,
             indices: mesh.indices.clone(),
             chunks: mesh.chunks.clone(),
+            tris: mesh
+                .indices
+                .chunks_exact(3)
+                .map(|t| CullTri::new(t.iter().map(|&i| mesh.vertices[i as usize].pos)))
+                .collect(),
             occludable,
+            one_sided,
             range_m,
         })
     }
 
-    /// Appends the indices of the chunks `view` may see to `out`, nearest chunk first (so
-    /// that the depth test rejects hidden fragments before they are shaded).
+    /// Appends the indices of the triangles `view` may see to `out`, nearest chunk first (so
+    /// that the depth test rejects hidden fragments before they are shaded). Triangles the
+    /// GPU would discard anyway — facing away from the camera (one-sided meshes) or wholly
+    /// outside one plane of the frustum — are left out here, where that is much cheaper than
+    /// in a CPU rasterizer's vertex and setup stages.
     fn gather(&self, view: &ViewSetup, order: &mut Vec<(f32, u32)>, out: &mut Vec<u32>) {
         order.clear();
         let eye = [view.uniform.eye[0], view.uniform.eye[1]];
@@ -101,11 +120,90 @@ impl GpuMesh {
             }
         }
         order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let eye = [
+            view.uniform.eye[0],
+            view.uniform.eye[1],
+            view.uniform.eye[2],
+        ];
+        let mut cutting = Vec::with_capacity(6);
         for &(_, k) in order.iter() {
             let c = &self.chunks[k as usize];
-            out.extend_from_slice(&self.indices[c.first as usize..(c.first + c.count) as usize]);
+            let (first, count) = (c.first as usize, c.count as usize);
+            if !view.cull_triangles {
+                out.extend_from_slice(&self.indices[first..first + count]);
+                continue;
+            }
+            // Only the planes the chunk's box crosses can have its triangles outside.
+            cutting.clear();
+            cutting.extend(
+                view.unit_planes
+                    .iter()
+                    .filter(|p| !box_inside_plane(p, c.lo, c.hi)),
+            );
+            for (t, tri) in self.tris[first / 3..(first + count) / 3].iter().enumerate() {
+                if self.one_sided && tri.faces_away_from(eye) {
+                    continue;
+                }
+                if cutting.iter().any(|p| tri.outside(p)) {
+                    continue;
+                }
+                let at = first + 3 * t;
+                out.extend_from_slice(&self.indices[at..at + 3]);
+            }
         }
     }
+}
+
+/// How far a triangle's plane must pass from the eye, behind it, before the CPU calls the
+/// triangle back-facing, in metres: margin enough that the GPU, snapping projected corners
+/// to its sub-pixel grid, can never see such a triangle front-facing.
+const BACK_FACE_MARGIN_M: f32 = 0.02;
+/// How far outside a frustum plane all three corners must lie before a triangle is dropped,
+/// in metres.
+const OUTSIDE_MARGIN_M: f32 = 1e-3;
+
+/// A triangle as the CPU culls it: its corners and its plane.
+#[derive(Debug, Clone, Copy)]
+struct CullTri {
+    corners: [Vec3; 3],
+    /// Unit normal towards the front (counter-clockwise side) and offset: `n·p + d = 0`.
+    plane: [f32; 4],
+}
+
+impl CullTri {
+    fn new(mut corners: impl Iterator<Item = Vec3>) -> CullTri {
+        let mut c = [[0.0; 3]; 3];
+        for v in c.iter_mut() {
+            *v = corners.next().unwrap_or_default();
+        }
+        let n = normalize(cross(sub(c[1], c[0]), sub(c[2], c[0])));
+        CullTri {
+            corners: c,
+            plane: [n[0], n[1], n[2], -dot(n, c[0])],
+        }
+    }
+
+    /// Whether the camera at `eye` sees the triangle's back (degenerate ones never).
+    fn faces_away_from(&self, eye: Vec3) -> bool {
+        let p = self.plane;
+        p[0] * eye[0] + p[1] * eye[1] + p[2] * eye[2] + p[3] < -BACK_FACE_MARGIN_M
+    }
+
+    /// Whether all corners lie outside the unit-normal plane `p`.
+    fn outside(&self, p: &[f32; 4]) -> bool {
+        self.corners
+            .iter()
+            .all(|q| p[0] * q[0] + p[1] * q[1] + p[2] * q[2] + p[3] < -OUTSIDE_MARGIN_M)
+    }
+}
+
+/// Whether the box `lo`–`hi` lies wholly on the inner side of plane `p`.
+fn box_inside_plane(p: &[f32; 4], lo: Vec3, hi: Vec3) -> bool {
+    // The box corner farthest against the plane's normal.
+    let x = if p[0] >= 0.0 { lo[0] } else { hi[0] };
+    let y = if p[1] >= 0.0 { lo[1] } else { hi[1] };
+    let z = if p[2] >= 0.0 { lo[2] } else { hi[2] };
+    p[0] * x + p[1] * y + p[2] * z + p[3] >= 0.0
 }
 
 /// The meshes of one render, by pipeline.

@@ -98,7 +98,8 @@ pub struct CameraArgs {
     /// Where the box filter runs.
     #[arg(long, value_enum, default_value_t = FilterArg::Auto)]
     pub filter: FilterArg,
-    /// Draw everything in the view frustum, also what walls hide (the same pixels, slower).
+    /// Draw every chunk in the view frustum whole, also what walls hide and faces turned
+    /// away (the same pixels, slower).
     #[arg(long)]
     pub no_culling: bool,
 }
