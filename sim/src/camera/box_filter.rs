@@ -1,14 +1,16 @@
-//! The box filter on the CPU: each `s × s` block of a supersampled view (RGBA8 sRGB) averaged
-//! in linear light and encoded back to sRGB RGB8. Used when the adapter is itself the CPU
+//! The box filter on the CPU: each `s × s` block of a supersampled view (RGBA8, square roots
+//! of linear light) averaged in linear light and encoded to sRGB RGB8. Used when the adapter is itself the CPU
 //! (lavapipe, llvmpipe), whose compute shaders do this several times slower.
 
-use super::texels::{linear_to_srgb, srgb_to_linear};
+use super::texels::{linear_to_srgb, sqrt_byte_to_linear};
 use std::sync::OnceLock;
 
-/// sRGB byte to linear light in 0–65535.
+/// Square-root byte to linear light in 0–65535.
 fn decode() -> &'static [u32; 256] {
     static T: OnceLock<[u32; 256]> = OnceLock::new();
-    T.get_or_init(|| std::array::from_fn(|c| (srgb_to_linear(c as u8) * 65535.0).round() as u32))
+    T.get_or_init(|| {
+        std::array::from_fn(|c| (sqrt_byte_to_linear(c as u8) * 65535.0).round() as u32)
+    })
 }
 
 /// Linear light in 0–65535 to sRGB byte.
@@ -34,7 +36,7 @@ pub struct AtlasLayout {
     pub ss: u32,
 }
 
-/// Filters views `0..n` of `atlas` (RGBA8 sRGB) into RGB8, view after view, on up to
+/// Filters views `0..n` of `atlas` (RGBA8 square-root bytes) into sRGB RGB8, view after view, on up to
 /// `threads` threads (the result does not depend on how many).
 pub fn box_filter(atlas: &[u8], layout: AtlasLayout, n: u32, threads: usize) -> Vec<u8> {
     let per_view = (layout.size * layout.size * 3) as usize;
@@ -105,8 +107,9 @@ mod tests {
         assert_eq!(one, box_filter(&atlas, layout, 2, 3));
         // Half white, half black in linear light: 0.5, which is sRGB 188.
         assert_eq!(one[0], 188);
-        assert_eq!(one[2], 128);
-        let g = (srgb_to_linear(0) + srgb_to_linear(30)) as f64 / 2.0;
+        // Byte 128 is linear (128/255)² = 0.252, which is sRGB 137.
+        assert_eq!(one[2], 137);
+        let g = (sqrt_byte_to_linear(0) + sqrt_byte_to_linear(30)) as f64 / 2.0;
         assert_eq!(one[1], linear_to_srgb(g as f32));
         assert_eq!(one.len(), 2 * 2 * 2 * 3);
     }

@@ -21,7 +21,9 @@ fn filtered(p: u32) -> vec3<f32> {
     var acc = vec3<f32>(0.0);
     for (var j = 0u; j < dp.ss; j++) {
         for (var i = 0u; i < dp.ss; i++) {
-            acc += textureLoad(src, vec2<i32>(i32(x0 + i), i32(y0 + j)), i32(view), 0).rgb;
+            // Stored as the square root of linear light.
+            let s = textureLoad(src, vec2<i32>(i32(x0 + i), i32(y0 + j)), i32(view), 0).rgb;
+            acc += s * s;
         }
     }
     return acc / f32(dp.ss * dp.ss);

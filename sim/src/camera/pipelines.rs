@@ -4,8 +4,10 @@
 use super::mesh::Vertex;
 use super::renderer::ViewUniform;
 
-/// Format of the supersampled atlas: sRGB, so that shading is linear and storage perceptual.
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// Format of the supersampled views: the square root of linear light in bytes (shading is
+/// linear, storage near-perceptual; far cheaper for a CPU rasterizer to encode than sRGB).
+/// The box filter squares it back before averaging.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Format of the depth buffer.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 

@@ -276,7 +276,8 @@ impl Renderer {
             mip_level_count: mip_count,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            // Square roots of linear light (`Texels::mips`), squared by the shader.
+            format: wgpu::TextureFormat::Rgba8Unorm,
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
@@ -358,7 +359,7 @@ impl Renderer {
 
     /// Uploads texture layer `layer` with its mip chain.
     pub fn write_layer(&self, layer: u32, t: &Texels) {
-        for (level, bytes) in t.srgb_mips().iter().enumerate() {
+        for (level, bytes) in t.mips().iter().enumerate() {
             let side = (t.size >> level).max(1) as u32;
             self.gpu.queue.write_texture(
                 wgpu::TexelCopyTextureInfo {

@@ -47,6 +47,11 @@ fn received(v: VIn) -> vec3<f32> {
     return (irr + vec3<f32>(emit)) * u.eye.w;
 }
 
+// Linear light as the render target stores it: its square root (pipelines.rs, COLOR_FORMAT).
+fn encode(c: vec3<f32>) -> vec4<f32> {
+    return vec4<f32>(sqrt(max(c, vec3<f32>(0.0))), 1.0);
+}
+
 @vertex
 fn vs_main(v: VIn) -> VOut {
     var o: VOut;
@@ -59,8 +64,9 @@ fn vs_main(v: VIn) -> VOut {
 
 @fragment
 fn fs_main(i: VOut) -> @location(0) vec4<f32> {
-    let c = textureSample(tex, samp, i.uv, i.layer).rgb;
-    return vec4<f32>(c * i.light, 1.0);
+    // Texels hold the square root of the albedo: √(albedo · light) = texel · √light.
+    let t = textureSample(tex, samp, i.uv, i.layer).rgb;
+    return vec4<f32>(t * sqrt(i.light), 1.0);
 }
 
 @vertex
@@ -121,7 +127,7 @@ fn outdoors(d: vec3<f32>) -> vec3<f32> {
 @fragment
 fn fs_sky(i: WOut) -> @location(0) vec4<f32> {
     let d = normalize(i.world - u.eye.xyz);
-    return vec4<f32>(outdoors(d) * u.misc.y * u.eye.w, 1.0);
+    return encode(outdoors(d) * u.misc.y * u.eye.w);
 }
 
 // What a pane mirrors from inside, along reflected direction r from point p: the ceiling
@@ -167,5 +173,5 @@ fn fs_glass(i: WOut) -> @location(0) vec4<f32> {
     }
     let mirrored = interior_mirror(reflect(d, n), i.world) * i.light;
     let tint = vec3<f32>(0.55, 0.62, 0.62) * i.light;
-    return vec4<f32>(select(tint, mirrored, exterior), 1.0);
+    return encode(select(tint, mirrored, exterior));
 }

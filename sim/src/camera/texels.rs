@@ -1,5 +1,6 @@
 //! A small linear-light RGB image that textures are painted on, and its conversion to the
-//! sRGB mip chain the GPU samples.
+//! mip chain the GPU samples; the byte encodings of light (sRGB for photos, the square root
+//! for what the GPU stores).
 
 use super::font;
 
@@ -31,6 +32,19 @@ pub fn linear_to_srgb(c: f32) -> u8 {
         1.055 * c.powf(1.0 / 2.4) - 0.055
     };
     (s * 255.0 + 0.5) as u8
+}
+
+/// Linear light (clamped to 0–1) as the byte of its square root: the encoding of the GPU's
+/// textures and render targets (like sRGB finer in the darks, but one square root to encode
+/// and one product to decode, far cheaper than sRGB's powers in a CPU rasterizer).
+pub fn linear_to_sqrt_byte(c: f32) -> u8 {
+    (c.clamp(0.0, 1.0).sqrt() * 255.0 + 0.5) as u8
+}
+
+/// A square-root byte (see [`linear_to_sqrt_byte`]) in linear light.
+pub fn sqrt_byte_to_linear(b: u8) -> f32 {
+    let s = b as f32 / 255.0;
+    s * s
 }
 
 /// An sRGB colour in linear light.
@@ -141,8 +155,9 @@ impl Texels {
         self.text(text, x0, y, px, px_h, rgb);
     }
 
-    /// The mip chain down to 1 × 1 (box filter in linear light), each level as RGBA8 sRGB bytes.
-    pub fn srgb_mips(&self) -> Vec<Vec<u8>> {
+    /// The mip chain down to 1 × 1 (box filter in linear light), each level as RGBA8 bytes
+    /// of the square root of linear light ([`linear_to_sqrt_byte`]).
+    pub fn mips(&self) -> Vec<Vec<u8>> {
         let mut levels = Vec::new();
         let mut cur = self.clone();
         loop {
@@ -151,9 +166,9 @@ impl Texels {
                     .iter()
                     .flat_map(|c| {
                         [
-                            linear_to_srgb(c[0]),
-                            linear_to_srgb(c[1]),
-                            linear_to_srgb(c[2]),
+                            linear_to_sqrt_byte(c[0]),
+                            linear_to_sqrt_byte(c[1]),
+                            linear_to_sqrt_byte(c[2]),
                             255,
                         ]
                     })
@@ -187,22 +202,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn srgb_round_trips_and_mips_keep_the_mean() {
+    fn byte_encodings_round_trip_and_mips_keep_the_mean() {
         for c in [0u8, 1, 17, 128, 200, 255] {
             assert_eq!(linear_to_srgb(srgb_to_linear(c)), c);
+            assert_eq!(linear_to_sqrt_byte(sqrt_byte_to_linear(c)), c);
         }
+        // Half of linear light is byte 180 (√0.5 · 255 = 180.3).
+        assert_eq!(linear_to_sqrt_byte(0.5), 180);
         let mut t = Texels::filled(8, [0.0; 3]);
         t.rect(0.0, 0.0, 0.5, 1.0, [1.0; 3]);
-        let mips = t.srgb_mips();
+        let mips = t.mips();
         assert_eq!(mips.len(), 4);
-        assert_eq!(
-            mips[3],
-            vec![
-                linear_to_srgb(0.5),
-                linear_to_srgb(0.5),
-                linear_to_srgb(0.5),
-                255
-            ]
-        );
+        assert_eq!(mips[3], vec![180, 180, 180, 255]);
     }
 }
