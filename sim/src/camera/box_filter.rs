@@ -36,26 +36,70 @@ pub struct AtlasLayout {
     pub ss: u32,
 }
 
-/// Filters views `0..n` of `atlas` (RGBA8 square-root bytes) into sRGB RGB8, view after view, on up to
-/// `threads` threads (the result does not depend on how many).
+/// Filters views `0..n` of `atlas` (RGBA8 square-root bytes) into sRGB RGB8, view after
+/// view, on up to `threads` threads (the result does not depend on how many).
 pub fn box_filter(atlas: &[u8], layout: AtlasLayout, n: u32, threads: usize) -> Vec<u8> {
     let per_view = (layout.size * layout.size * 3) as usize;
     let mut out = vec![0u8; per_view * n as usize];
     let threads = threads.clamp(1, (n as usize).max(1));
     let per_thread = (n as usize).div_ceil(threads);
+    let filter_part = |t: usize, part: &mut [u8]| {
+        for (k, view) in part.chunks_mut(per_view).enumerate() {
+            filter_view(atlas, layout, (t * per_thread + k) as u32, view);
+        }
+    };
+    if threads == 1 {
+        filter_part(0, &mut out);
+        return out;
+    }
     std::thread::scope(|scope| {
         for (t, part) in out.chunks_mut(per_thread * per_view).enumerate() {
-            scope.spawn(move || {
-                for (k, view) in part.chunks_mut(per_view).enumerate() {
-                    filter_view(atlas, layout, (t * per_thread + k) as u32, view);
-                }
-            });
+            scope.spawn(move || filter_part(t, part));
         }
     });
     out
 }
 
 fn filter_view(atlas: &[u8], l: AtlasLayout, view: u32, out: &mut [u8]) {
+    // A constant factor lets the compiler unroll the block and divide by multiplying.
+    match l.ss {
+        1 => filter_view_ss::<1>(atlas, l, view, out),
+        2 => filter_view_ss::<2>(atlas, l, view, out),
+        3 => filter_view_ss::<3>(atlas, l, view, out),
+        4 => filter_view_ss::<4>(atlas, l, view, out),
+        _ => filter_view_any(atlas, l, view, out),
+    }
+}
+
+fn filter_view_ss<const S: usize>(atlas: &[u8], l: AtlasLayout, view: u32, out: &mut [u8]) {
+    let (dec, enc) = (decode(), encode());
+    let size = l.size as usize;
+    let tile = size * S;
+    let x0 = (view % l.cols) as usize * tile;
+    let y0 = (view / l.cols) as usize * tile;
+    let count = (S * S) as u32;
+    for (y, out_row) in out.chunks_exact_mut(size * 3).enumerate() {
+        let rows: [&[u8]; S] = std::array::from_fn(|j| {
+            let at = (y0 + y * S + j) * l.row_bytes + x0 * 4;
+            &atlas[at..at + tile * 4]
+        });
+        for (x, o) in out_row.chunks_exact_mut(3).enumerate() {
+            let mut acc = [0u32; 3];
+            for row in &rows {
+                for p in row[x * S * 4..(x + 1) * S * 4].chunks_exact(4) {
+                    acc[0] += dec[p[0] as usize];
+                    acc[1] += dec[p[1] as usize];
+                    acc[2] += dec[p[2] as usize];
+                }
+            }
+            for k in 0..3 {
+                o[k] = enc[((acc[k] + count / 2) / count) as usize];
+            }
+        }
+    }
+}
+
+fn filter_view_any(atlas: &[u8], l: AtlasLayout, view: u32, out: &mut [u8]) {
     let (dec, enc) = (decode(), encode());
     let tile = (l.size * l.ss) as usize;
     let x0 = (view % l.cols) as usize * tile;
@@ -105,6 +149,10 @@ mod tests {
         }
         let one = box_filter(&atlas, layout, 2, 1);
         assert_eq!(one, box_filter(&atlas, layout, 2, 3));
+        // The unrolled filter and the general one agree.
+        let mut general = vec![0u8; one.len() / 2];
+        filter_view_any(&atlas, layout, 1, &mut general);
+        assert_eq!(general, one[one.len() / 2..]);
         // Half white, half black in linear light: 0.5, which is sRGB 188.
         assert_eq!(one[0], 188);
         // Byte 128 is linear (128/255)² = 0.252, which is sRGB 137.
