@@ -216,8 +216,13 @@ impl Camera {
         let mut setups: Vec<(ViewSetup, ChaCha8Rng)> =
             views.iter().map(|v| self.setup(v, conditions)).collect();
         if self.params.occlusion_culling {
+            let p = &self.params;
             for ((s, _), v) in setups.iter_mut().zip(views) {
-                s.visible = Some(self.visibility.visible_from([v.x, v.y]));
+                let sight = self.visibility.sight_from([v.x, v.y]);
+                s.visible = Some(sight.chunks.clone());
+                let (lo, hi) =
+                    azimuth_span(v.yaw_rad, p.tilt_deg.to_radians(), p.hfov_deg.to_radians());
+                s.sees_out = sight.sees_out(lo, hi);
             }
         }
         let size = self.params.size_px as usize;
@@ -243,6 +248,7 @@ impl Camera {
                     unit_planes: s.unit_planes,
                     visible: s.visible.clone(),
                     cull_triangles: s.cull_triangles,
+                    sees_out: s.sees_out,
                 })
                 .collect();
             let pixels = self.renderer.render(&only, &list)?;
@@ -350,6 +356,7 @@ impl Camera {
                 }),
                 visible: None,
                 cull_triangles: p.occlusion_culling,
+                sees_out: true,
             },
             rng,
         )
@@ -378,6 +385,27 @@ fn upload_movables(r: &Renderer, (near, far): &(Mesh, Mesh)) -> [Option<GpuMesh>
         GpuMesh::ranged(&r.gpu, near, true, true, 0.0..DETAIL_M),
         GpuMesh::ranged(&r.gpu, far, true, true, DETAIL_M..f32::INFINITY),
     ]
+}
+
+/// The azimuths (counter-clockwise from east, radians, `lo ≤ hi`) a square view of field of
+/// view `fov_rad` at heading `yaw_rad` and tilt `tilt_rad` spans: those of its corner rays,
+/// or all round when it takes in the zenith or the nadir.
+fn azimuth_span(yaw_rad: f32, tilt_rad: f32, fov_rad: f32) -> (f32, f32) {
+    let half = fov_rad / 2.0;
+    if tilt_rad.abs() + half >= std::f32::consts::FRAC_PI_2 - 1e-3 {
+        return (
+            yaw_rad - std::f32::consts::PI,
+            yaw_rad + std::f32::consts::PI,
+        );
+    }
+    // A corner ray in camera axes (forward, right, up), turned into heading offsets.
+    let t = half.tan();
+    let mut span = 0.0f32;
+    for (r, u) in [(t, t), (t, -t)] {
+        let forward = tilt_rad.cos() - u * tilt_rad.sin();
+        span = span.max(r.atan2(forward));
+    }
+    (yaw_rad - span, yaw_rad + span)
 }
 
 /// One round of SplitMix64: a well-mixed 64-bit hash step.

@@ -40,6 +40,8 @@ pub struct ViewSetup {
     pub visible: Option<Vec<u64>>,
     /// Whether single triangles are culled too (facing away, outside the frustum).
     pub cull_triangles: bool,
+    /// Whether the outdoor backdrop may be seen (through windows and doors).
+    pub sees_out: bool,
 }
 
 /// A mesh: vertices in a GPU buffer, indices kept on the CPU by chunk (each view's visible
@@ -50,7 +52,8 @@ pub struct GpuMesh {
     chunks: Vec<Chunk>,
     /// Each triangle's corners and plane, for culling on the CPU.
     tris: Vec<CullTri>,
-    /// Whether occlusion culling applies (not to the backdrop, always seen through openings).
+    /// Whether occlusion culling applies (not to the backdrop, seen through openings: it is
+    /// drawn whenever the view may see out).
     occludable: bool,
     /// Whether the pipeline culls back faces (so the CPU may drop them first).
     one_sided: bool,
@@ -105,6 +108,9 @@ impl GpuMesh {
     /// in a CPU rasterizer's vertex and setup stages.
     fn gather(&self, view: &ViewSetup, order: &mut Vec<(f32, u32)>, out: &mut Vec<u32>) {
         order.clear();
+        if !self.occludable && !view.sees_out {
+            return;
+        }
         let eye = [view.uniform.eye[0], view.uniform.eye[1]];
         for (k, c) in self.chunks.iter().enumerate() {
             if self.occludable {

@@ -3,8 +3,9 @@
 //! Full-height walls and closed opaque door leaves are occluders (their centrelines, as
 //! `scene::layout::wall_blocks` cuts them); glazing, open doors, lintels and sills are not.
 //! For a camera cell (1 m square) rays are cast every half degree from five points of the
-//! cell; every chunk a ray crosses before it meets an occluder is potentially visible. The
-//! sets are computed on first use and kept.
+//! cell; every chunk a ray crosses before it meets an occluder is potentially visible, and
+//! a ray that leaves the floor's grid unblocked sees the outdoor backdrop in its direction.
+//! The sets are computed on first use and kept.
 
 use super::mesh::ChunkGrid;
 use crate::scene::layout::{Block, Part};
@@ -15,13 +16,45 @@ use std::collections::HashMap;
 pub const CAMERA_CELL_M: f32 = 1.0;
 /// Rays cast per sample point.
 const RAYS: usize = 720;
+/// How much wider than a view's own azimuth range the directions are in which the cell's
+/// sample points must see out before the backdrop is drawn: a camera anywhere in the cell
+/// stands within 0.45 m of a sample point, so it sees an opening at least 0.9 m away within
+/// 30° of the direction that sample point sees it in (asin(0.45 / 0.9)); nearer openings
+/// span more than that.
+const PARALLAX_MARGIN_RAD: f32 = std::f32::consts::FRAC_PI_6;
+
+/// What can be seen from anywhere in a camera cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sight {
+    /// The potentially visible chunks, as a bit set.
+    pub chunks: Vec<u64>,
+    /// The ray directions (`RAYS` of them, counter-clockwise from east) in which some sample
+    /// point of the cell sees out of the floor, as a bit set.
+    outward: Vec<u64>,
+}
+
+impl Sight {
+    /// Whether the outdoors may be seen by a view spanning azimuths `lo_rad` to `hi_rad`
+    /// (counter-clockwise from east, `lo_rad ≤ hi_rad`).
+    pub fn sees_out(&self, lo_rad: f32, hi_rad: f32) -> bool {
+        let (lo, hi) = (lo_rad - PARALLAX_MARGIN_RAD, hi_rad + PARALLAX_MARGIN_RAD);
+        if hi - lo >= std::f32::consts::TAU {
+            return self.outward.iter().any(|&w| w != 0);
+        }
+        let per = std::f32::consts::TAU / RAYS as f32;
+        // Rays k whose direction (k + 0.5)·per lies in [lo, hi], modulo a turn.
+        let first = (lo / per - 0.5).ceil() as i64;
+        let last = (hi / per - 0.5).floor() as i64;
+        (first..=last).any(|k| has(&self.outward, k.rem_euclid(RAYS as i64) as u32))
+    }
+}
 
 /// The potentially visible chunks of every camera cell visited so far.
 pub struct Visibility {
     grid: ChunkGrid,
     occluders: Vec<([f32; 2], [f32; 2])>,
     buckets: Vec<Vec<u32>>,
-    cache: HashMap<(i32, i32), Vec<u64>>,
+    cache: HashMap<(i32, i32), Sight>,
 }
 
 /// Whether chunk `id` is set in bit set `bits`.
@@ -68,16 +101,22 @@ impl Visibility {
         }
     }
 
-    /// The chunks potentially visible from anywhere in the camera cell of `p`, as a bit set.
-    pub fn visible_from(&mut self, p: [f32; 2]) -> Vec<u64> {
+    /// What may be seen from anywhere in the camera cell of `p`.
+    pub fn sight_from(&mut self, p: [f32; 2]) -> &Sight {
         let key = (
             (p[0] / CAMERA_CELL_M).floor() as i32,
             (p[1] / CAMERA_CELL_M).floor() as i32,
         );
-        if let Some(bits) = self.cache.get(&key) {
-            return bits.clone();
+        if !self.cache.contains_key(&key) {
+            let sight = self.cast_from(key);
+            self.cache.insert(key, sight);
         }
+        &self.cache[&key]
+    }
+
+    fn cast_from(&self, key: (i32, i32)) -> Sight {
         let mut bits = vec![0u64; self.grid.len().div_ceil(64)];
+        let mut outward = vec![0u64; RAYS.div_ceil(64)];
         let c = [
             (key.0 as f32 + 0.5) * CAMERA_CELL_M,
             (key.1 as f32 + 0.5) * CAMERA_CELL_M,
@@ -92,15 +131,20 @@ impl Visibility {
         ] {
             for k in 0..RAYS {
                 let a = (k as f32 + 0.5) / RAYS as f32 * std::f32::consts::TAU;
-                self.cast(o, [a.cos(), a.sin()], &mut bits);
+                if self.cast(o, [a.cos(), a.sin()], &mut bits) {
+                    outward[k / 64] |= 1 << (k % 64);
+                }
             }
         }
-        self.cache.insert(key, bits.clone());
-        bits
+        Sight {
+            chunks: bits,
+            outward,
+        }
     }
 
-    /// Marks the chunks along the ray from `o` along unit `d` up to the first occluder.
-    fn cast(&self, o: [f32; 2], d: [f32; 2], bits: &mut [u64]) {
+    /// Marks the chunks along the ray from `o` along unit `d` up to the first occluder;
+    /// whether the ray left the grid without meeting one.
+    fn cast(&self, o: [f32; 2], d: [f32; 2], bits: &mut [u64]) -> bool {
         let g = &self.grid;
         let (mut c, mut r) = g.cell_of(o);
         let local = [
@@ -127,20 +171,20 @@ impl Visibility {
                 hit(o, d, a, b).is_some_and(|t| t <= t_exit + 1e-4)
             });
             if blocked {
-                return;
+                return false;
             }
             let axis = if t_max[0] < t_max[1] { 0 } else { 1 };
             t_max[axis] += t_delta[axis];
             if axis == 0 {
                 let n = c as i64 + step[0];
                 if n < 0 || n >= g.cols as i64 {
-                    return;
+                    return true;
                 }
                 c = n as u32;
             } else {
                 let n = r as i64 + step[1];
                 if n < 0 || n >= g.rows as i64 {
-                    return;
+                    return true;
                 }
                 r = n as u32;
             }
@@ -173,5 +217,35 @@ mod tests {
         );
         assert_eq!(hit([0.0, 0.0], [1.0, 0.0], [-2.0, -1.0], [-2.0, 1.0]), None);
         assert_eq!(hit([0.0, 0.0], [1.0, 0.0], [2.0, 0.5], [2.0, 1.0]), None);
+    }
+
+    #[test]
+    fn the_outdoors_is_seen_only_in_directions_where_rays_leave_the_floor() {
+        // Rays escaping eastwards only (directions 0 and 719 straddle east).
+        let mut outward = vec![0u64; RAYS.div_ceil(64)];
+        for k in [0usize, 1, 718, 719] {
+            outward[k / 64] |= 1 << (k % 64);
+        }
+        let s = Sight {
+            chunks: Vec::new(),
+            outward,
+        };
+        let deg = |d: f32| d.to_radians();
+        // Looking east, and looking north with the margin just reaching east.
+        assert!(s.sees_out(deg(-30.0), deg(30.0)));
+        assert!(s.sees_out(deg(30.5), deg(150.0)));
+        assert!(!s.sees_out(deg(31.0), deg(150.0)));
+        // Looking north or west.
+        assert!(!s.sees_out(deg(61.0), deg(121.0)));
+        assert!(!s.sees_out(deg(150.0), deg(210.0)));
+        // Across the turn: from 300° to 400° (40°).
+        assert!(s.sees_out(deg(300.0), deg(400.0)));
+        // All round, if anything escapes.
+        assert!(s.sees_out(0.0, deg(360.0)));
+        let blind = Sight {
+            chunks: Vec::new(),
+            outward: vec![0; RAYS.div_ceil(64)],
+        };
+        assert!(!blind.sees_out(0.0, deg(360.0)));
     }
 }
