@@ -140,7 +140,14 @@ impl Camera {
         let building = meshes
             .iter()
             .enumerate()
-            .map(|(i, m)| GpuMesh::new(&renderer.gpu, m, i != mesh::Pass::Sky as usize))
+            .map(|(i, m)| {
+                GpuMesh::new(
+                    &renderer.gpu,
+                    m,
+                    i != mesh::Pass::Sky as usize,
+                    i != mesh::Pass::Glass as usize,
+                )
+            })
             .collect();
         let movable = upload_movables(&renderer, &movable);
         Ok(Camera {
@@ -209,8 +216,13 @@ impl Camera {
         let mut setups: Vec<(ViewSetup, ChaCha8Rng)> =
             views.iter().map(|v| self.setup(v, conditions)).collect();
         if self.params.occlusion_culling {
+            let p = &self.params;
             for ((s, _), v) in setups.iter_mut().zip(views) {
-                s.visible = Some(self.visibility.visible_from([v.x, v.y]));
+                let sight = self.visibility.sight_from([v.x, v.y]);
+                s.visible = Some(sight.chunks.clone());
+                let (lo, hi) =
+                    azimuth_span(v.yaw_rad, p.tilt_deg.to_radians(), p.hfov_deg.to_radians());
+                s.sees_out = sight.sees_out(lo, hi);
             }
         }
         let size = self.params.size_px as usize;
@@ -233,7 +245,10 @@ impl Camera {
                 .map(|(s, _)| ViewSetup {
                     uniform: s.uniform,
                     planes: s.planes,
+                    unit_planes: s.unit_planes,
                     visible: s.visible.clone(),
+                    cull_triangles: s.cull_triangles,
+                    sees_out: s.sees_out,
                 })
                 .collect();
             let pixels = self.renderer.render(&only, &list)?;
@@ -278,7 +293,7 @@ impl Camera {
         }
         if self.state.2 != c.people {
             let mesh = scene_mesh::people(&ctx, &self.light, &c.people);
-            self.people = GpuMesh::new(&self.renderer.gpu, &mesh, true);
+            self.people = GpuMesh::new(&self.renderer.gpu, &mesh, true, true);
             self.state.2 = c.people.clone();
         }
     }
@@ -330,11 +345,18 @@ impl Camera {
             ],
             misc: [self.scene.ceiling_height_m, backdrop, 0.0, 0.3],
         };
+        let planes = frustum_planes(&view_proj);
         (
             ViewSetup {
                 uniform,
-                planes: frustum_planes(&view_proj),
+                planes,
+                unit_planes: planes.map(|p| {
+                    let l = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt().max(1e-12);
+                    p.map(|v| v / l)
+                }),
                 visible: None,
+                cull_triangles: p.occlusion_culling,
+                sees_out: true,
             },
             rng,
         )
@@ -360,9 +382,30 @@ const DETAIL_M: f32 = 4.0;
 
 fn upload_movables(r: &Renderer, (near, far): &(Mesh, Mesh)) -> [Option<GpuMesh>; 2] {
     [
-        GpuMesh::ranged(&r.gpu, near, true, 0.0..DETAIL_M),
-        GpuMesh::ranged(&r.gpu, far, true, DETAIL_M..f32::INFINITY),
+        GpuMesh::ranged(&r.gpu, near, true, true, 0.0..DETAIL_M),
+        GpuMesh::ranged(&r.gpu, far, true, true, DETAIL_M..f32::INFINITY),
     ]
+}
+
+/// The azimuths (counter-clockwise from east, radians, `lo ≤ hi`) a square view of field of
+/// view `fov_rad` at heading `yaw_rad` and tilt `tilt_rad` spans: those of its corner rays,
+/// or all round when it takes in the zenith or the nadir.
+fn azimuth_span(yaw_rad: f32, tilt_rad: f32, fov_rad: f32) -> (f32, f32) {
+    let half = fov_rad / 2.0;
+    if tilt_rad.abs() + half >= std::f32::consts::FRAC_PI_2 - 1e-3 {
+        return (
+            yaw_rad - std::f32::consts::PI,
+            yaw_rad + std::f32::consts::PI,
+        );
+    }
+    // A corner ray in camera axes (forward, right, up), turned into heading offsets.
+    let t = half.tan();
+    let mut span = 0.0f32;
+    for (r, u) in [(t, t), (t, -t)] {
+        let forward = tilt_rad.cos() - u * tilt_rad.sin();
+        span = span.max(r.atan2(forward));
+    }
+    (yaw_rad - span, yaw_rad + span)
 }
 
 /// One round of SplitMix64: a well-mixed 64-bit hash step.
