@@ -2,8 +2,12 @@
 
 pub mod bench;
 pub mod cmd;
+pub mod experiment;
 pub mod plot;
 pub mod progress;
+pub mod report;
+pub mod sweep;
+pub mod threads;
 
 /// An error and its causes as one sentence: `outer: inner: innermost`, without repeats.
 pub fn one_sentence(e: &anyhow::Error) -> String {

@@ -7,6 +7,10 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "wivi", version, about, long_about = None)]
 struct Cli {
+    /// Threads for every parallel part (network kernels, candle, the camera's filter,
+    /// lavapipe) [default: RAYON_NUM_THREADS, else every core]. Results do not depend on it.
+    #[arg(long, global = true)]
+    threads: Option<usize>,
     #[command(subcommand)]
     command: Command,
 }
@@ -38,6 +42,10 @@ enum Command {
     Test(wivi::cmd::test::TestArgs),
     /// Train the localizer's networks (f_w, f_v, f_wv) on a survey dataset.
     Train(wivi::cmd::train::TrainArgs),
+    /// The paper's experiment end to end: survey, training, test days, every method, report.
+    Run(wivi::cmd::run::RunArgs),
+    /// Robustness sweep: the methods after reconfiguring a share of the APs, over seeds.
+    Sweep(wivi::cmd::sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -52,6 +60,14 @@ fn main() -> ExitCode {
             };
         }
     };
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("wivi: --threads must be at least 1");
+            return ExitCode::from(2);
+        }
+        // Before any thread exists: every parallel part reads these when it starts.
+        wivi::threads::set_threads(n);
+    }
     let result = match cli.command {
         Command::Scene(c) => wivi::cmd::scene::run(c),
         Command::Dataset(c) => wivi::cmd::dataset::run(c),
@@ -63,6 +79,8 @@ fn main() -> ExitCode {
         Command::Import(c) => wivi::cmd::import::run(c),
         Command::Test(a) => wivi::cmd::test::run(a),
         Command::Train(a) => wivi::cmd::train::run(a),
+        Command::Run(a) => wivi::cmd::run::run(a),
+        Command::Sweep(a) => wivi::cmd::sweep::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

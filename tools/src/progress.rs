@@ -54,3 +54,76 @@ impl RunBar {
         self.bar.finish_and_clear();
     }
 }
+
+/// A bar per network while the localizer trains: epochs done, the last validation accuracy.
+pub struct TrainBar {
+    bar: Option<ProgressBar>,
+    quiet: bool,
+}
+
+impl TrainBar {
+    /// A bar (none drawn when `quiet`).
+    pub fn new(quiet: bool) -> TrainBar {
+        TrainBar { bar: None, quiet }
+    }
+
+    /// Takes one training progress event.
+    pub fn update(&mut self, p: &wivi_localizer::train::Progress) {
+        use wivi_localizer::train::Progress as P;
+        match p {
+            P::Start { net, .. } => {
+                let bar = ProgressBar::with_draw_target(
+                    None,
+                    if self.quiet {
+                        ProgressDrawTarget::hidden()
+                    } else {
+                        ProgressDrawTarget::stderr()
+                    },
+                );
+                let style = ProgressStyle::with_template(&format!(
+                    "{net:<4} {{bar:40}} epoch {{pos}}/{{len}} · {{msg}} · {{elapsed}}"
+                ))
+                .unwrap_or_else(|_| ProgressStyle::default_bar());
+                bar.set_style(style);
+                self.bar = Some(bar);
+            }
+            P::Epoch(e) => {
+                if let Some(bar) = &self.bar {
+                    bar.set_length(e.epochs as u64);
+                    bar.set_position(e.epoch as u64);
+                    bar.set_message(match e.val_accuracy {
+                        Some(a) => format!(
+                            "val acc {:.1}% · {:.0} samples/s",
+                            100.0 * a,
+                            e.samples_per_s
+                        ),
+                        None => format!("{:.0} samples/s", e.samples_per_s),
+                    });
+                }
+            }
+            P::Done {
+                net,
+                result,
+                resumed,
+            } => {
+                if let Some(bar) = self.bar.take() {
+                    bar.finish_and_clear();
+                }
+                if !self.quiet {
+                    let val = result
+                        .val_accuracy
+                        .map_or(String::new(), |a| format!(", val acc {:.1}%", 100.0 * a));
+                    let how = if *resumed {
+                        " (from the interrupted run)"
+                    } else {
+                        ""
+                    };
+                    eprintln!(
+                        "  {net}: kept epoch {} of {}{val}{how}",
+                        result.best_epoch, result.epochs_run
+                    );
+                }
+            }
+        }
+    }
+}

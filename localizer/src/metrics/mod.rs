@@ -7,7 +7,7 @@
 
 mod paper;
 
-pub use paper::{paper_figures, PaperFigures};
+pub use paper::{paper_figures, PaperFigures, PaperMethod};
 
 use serde::{Deserialize, Serialize};
 

@@ -267,9 +267,7 @@ impl Atlas {
                     size: self.size_px,
                     ss: self.ss,
                 };
-                let threads = std::thread::available_parallelism()
-                    .map_or(1, |t| t.get())
-                    .min(8);
+                let threads = wivi_localizer::threads::thread_count().min(8);
                 let bytes = *row_bytes as u64 * self.tile as u64 * n as u64;
                 read_back(gpu, read, bytes, |data| {
                     box_filter(data, layout, n, threads)

@@ -6,11 +6,13 @@ mod day;
 mod error;
 mod protocol;
 mod seeds;
+mod training;
 
 pub use day::{parse_clock, Changes, Day, RandomAps, DAY_S};
 pub use error::ScenarioError;
 pub use protocol::{SurveySettings, TestSettings};
 pub use seeds::{SeedSpec, Seeds};
+pub use training::{PairCount, TrainingSpec};
 
 use crate::agent::{Place, RobotParams};
 use crate::scene::{Scene, SurveyPoint};
@@ -42,6 +44,9 @@ pub struct ScenarioFile {
     /// The test protocol.
     #[serde(default)]
     pub test: TestSettings,
+    /// How an end-to-end run trains the localizer.
+    #[serde(default)]
+    pub train: TrainingSpec,
     /// The days of the experiment.
     pub days: Vec<Day>,
 }
@@ -202,7 +207,27 @@ impl Scenario {
         if !t.start_yaw_deg.is_finite() {
             return Err(self.err("test.start_yaw_deg", "must be a number"));
         }
+        f.train
+            .check()
+            .map_err(|(field, m)| self.err(format!("train.{field}"), m))?;
         Ok(())
+    }
+
+    /// The localizer's training settings of an end-to-end run ([`TrainingSpec::settings`]).
+    pub fn train_settings(&self) -> wivi_localizer::train::TrainSettings {
+        let f = &self.file;
+        f.train
+            .settings(&f.test, f.survey.photos_per_point, &self.seeds)
+    }
+
+    /// The days a test run is recorded on: every day but the survey's, in file order.
+    pub fn test_days(&self) -> Vec<&Day> {
+        let survey = &self.survey_day().name;
+        self.file
+            .days
+            .iter()
+            .filter(|d| &d.name != survey)
+            .collect()
     }
 
     /// The day named `name`.

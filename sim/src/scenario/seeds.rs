@@ -22,6 +22,8 @@ pub struct SeedSpec {
     pub pose_noise: Option<u64>,
     /// Random AP reconfigurations and the BSSIDs of replaced APs.
     pub changes: Option<u64>,
+    /// The localizer's training run (pair draw, shuffles, weight initialization).
+    pub training: Option<u64>,
 }
 
 /// Every seed of a scenario, resolved.
@@ -41,6 +43,8 @@ pub struct Seeds {
     pub pose_noise: u64,
     /// See [`SeedSpec::changes`].
     pub changes: u64,
+    /// See [`SeedSpec::training`].
+    pub training: u64,
 }
 
 impl SeedSpec {
@@ -56,6 +60,7 @@ impl SeedSpec {
             camera: pick(self.camera, "camera"),
             pose_noise: pick(self.pose_noise, "pose_noise"),
             changes: pick(self.changes, "changes"),
+            training: pick(self.training, "training"),
         }
     }
 }

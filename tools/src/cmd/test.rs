@@ -60,6 +60,8 @@ pub struct TestOutcome {
     pub evaluation: Evaluation,
     /// The metrics written to `metrics.json`.
     pub metrics: MetricsFile,
+    /// The per-query estimates written to `estimates.json`.
+    pub estimates: EstimatesFile,
 }
 
 /// Evaluates the methods `args` asks for and writes the report files.
@@ -76,9 +78,35 @@ pub fn evaluate_args(args: &TestArgs) -> Result<TestOutcome> {
     let fingerprints = survey
         .as_ref()
         .map(|s| Fingerprints::new(s, args.knn_floor_dbm));
-    let (cells, likelihoods) = match &args.model {
-        Some(dir) => {
-            let (cells, l) = model_likelihoods(dir, &queries, &args.data)?;
+    let model = match &args.model {
+        Some(dir) => Some(Model::load(dir).context("cannot load the model")?),
+        None => None,
+    };
+    let outcome = evaluate_dataset(
+        model.as_ref(),
+        fingerprints.as_ref(),
+        &queries,
+        &args.data,
+        &args.methods,
+    )?;
+    write_report(&args.out, &outcome.metrics, &outcome.estimates)
+        .with_context(|| format!("cannot write the report into {}", args.out.display()))?;
+    Ok(outcome)
+}
+
+/// Evaluates on `queries` (read from `data`) the methods named in `methods` (default: every
+/// one that the model and fingerprints given allow), with the model's likelihoods and the
+/// survey's fingerprints for k-NN.
+pub fn evaluate_dataset(
+    model: Option<&Model>,
+    fingerprints: Option<&Fingerprints>,
+    queries: &Dataset,
+    data: &Path,
+    methods: &[String],
+) -> Result<TestOutcome> {
+    let (cells, likelihoods) = match model {
+        Some(model) => {
+            let (cells, l) = model_likelihoods(model, queries, data)?;
             (cells, Some(l))
         }
         None => (queries.manifest.cells.clone(), None),
@@ -89,20 +117,20 @@ pub fn evaluate_args(args: &TestArgs) -> Result<TestOutcome> {
     let has_vision = likelihoods
         .as_ref()
         .is_some_and(|l| l.iter().all(|q| q.p_v.is_some() && q.p_wv.is_some()));
-    let methods: Vec<NamedMethod> = if args.methods.is_empty() {
+    let methods: Vec<NamedMethod> = if methods.is_empty() {
         methods::default_methods(likelihoods.is_some(), has_vision, fingerprints.is_some())
     } else {
-        args.methods
+        methods
             .iter()
             .map(|n| methods::parse(n.trim()))
             .collect::<Result<_, _>>()?
     };
     let evaluation = evaluate(
         EvaluationInput {
-            queries: &queries,
+            queries,
             cells: &cells,
             likelihoods: likelihoods.as_deref(),
-            fingerprints: fingerprints.as_ref(),
+            fingerprints,
         },
         &methods,
     )?;
@@ -114,22 +142,21 @@ pub fn evaluate_args(args: &TestArgs) -> Result<TestOutcome> {
     };
     let metrics = MetricsFile::new(&scenario, p.seed, &evaluation);
     let ids = queries.records.iter().map(|r| r.id).collect();
-    write_report(&args.out, &metrics, &EstimatesFile::new(&evaluation, ids))
-        .with_context(|| format!("cannot write the report into {}", args.out.display()))?;
+    let estimates = EstimatesFile::new(&evaluation, ids);
     Ok(TestOutcome {
         evaluation,
         metrics,
+        estimates,
     })
 }
 
 /// The model's cells and its likelihoods for every record of `queries` (read from
 /// `data`): the model checks that the dataset has its cells and aligns the AP columns.
 fn model_likelihoods(
-    dir: &Path,
+    model: &Model,
     queries: &Dataset,
     data: &Path,
 ) -> Result<(Vec<Cell>, Vec<Likelihoods>)> {
-    let model = Model::load(dir).context("cannot load the model")?;
     let predictor = model.bind(&queries.manifest, data)?;
     let likelihoods = predictor.predict_all(&queries.records)?;
     Ok((model.config.cells.clone(), likelihoods))

@@ -39,9 +39,10 @@ impl Exec {
     }
 }
 
-/// Threads the fast kernels use by default: the cores this process may run on.
+/// Threads the fast kernels use by default: wivi's one thread setting
+/// ([`crate::threads::thread_count`]).
 pub fn default_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
+    crate::threads::thread_count()
 }
 
 /// The f32 contents of a contiguous CPU tensor, or an error naming the op and the operand.

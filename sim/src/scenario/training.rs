@@ -1,0 +1,178 @@
+//! The `[train]` table: how an end-to-end run (`wivi run`) trains the localizer on the
+//! survey. Every field left out keeps the localizer's default (`wivi train --help`); M and S
+//! come from the `[test]` protocol, the seed from `[seeds]`.
+
+use super::{Seeds, TestSettings};
+use serde::{Deserialize, Serialize};
+use wivi_localizer::features::{Padding, Standardize};
+use wivi_localizer::train::TrainSettings;
+
+/// (WiFi group, photo group) pairs drawn per surveyed point: a count, or `"all"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PairCount {
+    /// This many pairs.
+    Count(usize),
+    /// A word; only `"all"` (every pair, the paper's 100 × 100) is valid.
+    Word(String),
+}
+
+/// The `[train]` table of a scenario.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainingSpec {
+    /// Most passes over the training samples (early stopping may end sooner).
+    pub epochs: Option<usize>,
+    /// Pairs drawn per surveyed point.
+    pub pairs_per_point: Option<PairCount>,
+    /// Samples per mini-batch.
+    pub batch_size: Option<usize>,
+    /// AdamW learning rate.
+    pub learning_rate: Option<f64>,
+    /// AdamW weight decay.
+    pub weight_decay: Option<f64>,
+    /// Share of each point's WiFi and photo groups held out for validation, in [0, 1).
+    pub val_fraction: Option<f64>,
+    /// Epochs without a better validation loss before training stops.
+    pub patience: Option<usize>,
+    /// Most APs the model keeps.
+    pub max_aps: Option<usize>,
+    /// RSSI given to an AP not heard, in dBm.
+    pub floor_dbm: Option<f32>,
+    /// Where each AP's mean and deviation come from (`per_query`, `survey`).
+    pub standardize: Option<Standardize>,
+    /// How the WiFi planes are made square (`zero_rows`, `zero_before_dft`).
+    pub padding: Option<Padding>,
+}
+
+impl TrainingSpec {
+    /// The field that is out of range and why, if any (names relative to `[train]`).
+    pub fn check(&self) -> Result<(), (String, String)> {
+        let bad = |f: &str, m: String| Err((f.to_string(), m));
+        for (name, v) in [
+            ("epochs", self.epochs),
+            ("batch_size", self.batch_size),
+            ("max_aps", self.max_aps),
+        ] {
+            if v == Some(0) {
+                return bad(name, "must be at least 1".into());
+            }
+        }
+        match &self.pairs_per_point {
+            Some(PairCount::Count(0)) => {
+                return bad("pairs_per_point", "must be at least 1".into())
+            }
+            Some(PairCount::Word(w)) if w != "all" => {
+                return bad(
+                    "pairs_per_point",
+                    format!("must be a count or \"all\", is \"{w}\""),
+                )
+            }
+            _ => {}
+        }
+        for (name, v) in [
+            ("learning_rate", self.learning_rate),
+            ("weight_decay", self.weight_decay),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) || (name == "learning_rate" && v == 0.0) {
+                    return bad(name, format!("must be a positive number, is {v}"));
+                }
+            }
+        }
+        if let Some(v) = self.val_fraction {
+            if !(0.0..1.0).contains(&v) {
+                return bad("val_fraction", format!("must be a share in [0, 1), is {v}"));
+            }
+        }
+        if let Some(v) = self.floor_dbm {
+            if !v.is_finite() {
+                return bad("floor_dbm", "must be a number".into());
+            }
+        }
+        Ok(())
+    }
+
+    /// The localizer's settings: the defaults with this table's fields, M and S of the test
+    /// protocol, the training seed; WiFi only when the survey or the test takes no photos.
+    pub fn settings(
+        &self,
+        test: &TestSettings,
+        photos_per_point: usize,
+        seeds: &Seeds,
+    ) -> TrainSettings {
+        let mut s = TrainSettings::default();
+        let set = |dst: &mut usize, v: Option<usize>| {
+            if let Some(v) = v {
+                *dst = v;
+            }
+        };
+        set(&mut s.epochs, self.epochs);
+        set(&mut s.batch_size, self.batch_size);
+        set(&mut s.patience, self.patience);
+        set(&mut s.max_aps, self.max_aps);
+        match &self.pairs_per_point {
+            Some(PairCount::Count(n)) => s.pairs_per_point = Some(*n),
+            Some(PairCount::Word(_)) => s.pairs_per_point = None,
+            None => {}
+        }
+        s.learning_rate = self.learning_rate.unwrap_or(s.learning_rate);
+        s.weight_decay = self.weight_decay.unwrap_or(s.weight_decay);
+        s.val_fraction = self.val_fraction.unwrap_or(s.val_fraction);
+        s.features.floor_dbm = self.floor_dbm.unwrap_or(s.features.floor_dbm);
+        s.features.standardize = self.standardize.unwrap_or(s.features.standardize);
+        s.features.padding = self.padding.unwrap_or(s.features.padding);
+        s.seed = seeds.training;
+        s.scans_per_query = test.scans_per_request;
+        if test.photos_per_request > 0 {
+            s.photos_per_query = test.photos_per_request;
+        }
+        s.wifi_only = test.photos_per_request == 0 || photos_per_point == 0;
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::SeedSpec;
+
+    #[test]
+    fn fields_left_out_keep_the_localizer_defaults_and_m_s_come_from_the_test() {
+        let spec: TrainingSpec = toml::from_str("epochs = 7\npairs_per_point = \"all\"").unwrap();
+        let test = TestSettings {
+            scans_per_request: 12,
+            photos_per_request: 3,
+            ..TestSettings::default()
+        };
+        let seeds = SeedSpec {
+            master: 5,
+            ..SeedSpec::default()
+        }
+        .resolve();
+        let s = spec.settings(&test, 100, &seeds);
+        let d = TrainSettings::default();
+        assert_eq!((s.epochs, s.pairs_per_point), (7, None));
+        assert_eq!((s.batch_size, s.patience), (d.batch_size, d.patience));
+        assert_eq!((s.scans_per_query, s.photos_per_query), (12, 3));
+        assert_eq!(s.seed, seeds.training);
+        assert!(!s.wifi_only);
+        assert!(spec.settings(&test, 0, &seeds).wifi_only);
+    }
+
+    #[test]
+    fn out_of_range_fields_are_named() {
+        let field = |text: &str| {
+            toml::from_str::<TrainingSpec>(text)
+                .unwrap()
+                .check()
+                .unwrap_err()
+                .0
+        };
+        assert_eq!(field("epochs = 0"), "epochs");
+        assert_eq!(field("pairs_per_point = \"most\""), "pairs_per_point");
+        assert_eq!(field("val_fraction = 1.0"), "val_fraction");
+        assert_eq!(field("learning_rate = 0.0"), "learning_rate");
+        assert!(toml::from_str::<TrainingSpec>("epoch = 3").is_err());
+    }
+}

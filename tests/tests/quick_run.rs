@@ -1,0 +1,156 @@
+//! The whole chain on `scenarios/quick.toml` as a user runs it: `wivi run --quick` (the survey
+//! and the test day rendered on lavapipe, the three networks really trained for a few epochs,
+//! every method evaluated, the report), on two threads and on one; a rerun that keeps every
+//! stage; and a sweep on the run's model.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use wivi_e2e::{json, read, wivi, REPORT_FILES};
+
+/// The `wivi` command line built into this package.
+const EXE: &str = env!("CARGO_BIN_EXE_wivi-e2e-cli");
+
+/// A fresh run directory under the target directory (kept after the test, to look at).
+fn fresh(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// `wivi --threads N run --quick --out DIR`, which must succeed.
+fn quick_run(dir: &Path, threads: usize) {
+    let t = threads.to_string();
+    let d = dir.to_string_lossy();
+    let r = wivi(
+        Path::new(EXE),
+        &["--threads", &t, "run", "--quick", "--out", &d],
+    );
+    assert!(r.ok, "wivi run failed:\n{}\n{}", r.stdout, r.stderr);
+    assert!(r.stdout.contains("double_layer"), "no table:\n{}", r.stdout);
+}
+
+/// The quick run on two threads, made once and shared by the tests of this file.
+fn two_threads() -> &'static Path {
+    static RUN: OnceLock<PathBuf> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = fresh("e2e-quick-2-threads");
+        quick_run(&dir, 2);
+        dir
+    })
+}
+
+#[test]
+fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_threads() {
+    let two = two_threads();
+    let report = two.join("report");
+    for f in REPORT_FILES {
+        assert!(!read(&report, f).is_empty(), "{f} is empty");
+    }
+    for (f, _) in wivi::report::FIGURES {
+        let img = image::open(report.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(
+            img.width() >= 800 && img.height() >= 400,
+            "{f} is {}×{}",
+            img.width(),
+            img.height()
+        );
+    }
+    let m = json(&report, "metrics.json");
+    assert_eq!(m["scenario"], "quick");
+    assert_eq!(m["seed"], 20240917);
+    let n_test = m["n_test"].as_u64().unwrap();
+    assert!(n_test >= 8, "{n_test} test points");
+    assert_eq!(
+        json(&report, "estimates.json")["n_test"].as_u64(),
+        Some(n_test)
+    );
+    assert_eq!(m["paper"]["comparison"]["double_layer"]["rmse_m"], 1.32);
+    let methods = m["methods"].as_object().unwrap();
+    for named in wivi_localizer::methods::default_methods(true, true, true) {
+        let figures = methods
+            .get(&named.name)
+            .unwrap_or_else(|| panic!("metrics.json lacks {}", named.name))
+            .as_object()
+            .unwrap();
+        assert_eq!(figures.len(), 10, "{}: {figures:?}", named.name);
+        for (k, v) in figures {
+            let v = v.as_f64().unwrap_or(f64::NAN);
+            assert!(v.is_finite() && v >= 0.0, "{}.{k} = {v}", named.name);
+        }
+    }
+    let rmse = |name: &str| methods[name]["rmse_m"].as_f64().unwrap();
+    assert!(
+        rmse("double_layer") < rmse("wifi"),
+        "double_layer RMSE {} m is not below wifi's {} m",
+        rmse("double_layer"),
+        rmse("wifi")
+    );
+
+    let one = fresh("e2e-quick-1-thread");
+    quick_run(&one, 1);
+    for f in REPORT_FILES {
+        assert!(
+            read(&report, f) == read(&one.join("report"), f),
+            "{f} differs between one and two threads"
+        );
+    }
+    assert!(
+        read(&two.join("model"), "model.json") == read(&one.join("model"), "model.json"),
+        "model.json differs between one and two threads"
+    );
+}
+
+#[test]
+fn a_rerun_keeps_every_stage_and_a_sweep_reuses_the_run_changing_only_the_radio() {
+    let two = two_threads();
+    let d = two.to_string_lossy().into_owned();
+    let before = read(&two.join("report"), "metrics.json");
+    let r = wivi(
+        Path::new(EXE),
+        &["--threads", "2", "run", "--quick", "--out", &d],
+    );
+    assert!(r.ok, "{}", r.stderr);
+    for stage in ["survey: kept", "training: kept", "test run day90: kept"] {
+        assert!(r.stderr.contains(stage), "no \"{stage}\" in:\n{}", r.stderr);
+    }
+    assert!(read(&two.join("report"), "metrics.json") == before);
+
+    let r = wivi(
+        Path::new(EXE),
+        &[
+            "sweep",
+            "--quick",
+            "--out",
+            &d,
+            "--ap-change",
+            "0,1",
+            "--seeds",
+            "2",
+        ],
+    );
+    assert!(r.ok, "wivi sweep failed:\n{}\n{}", r.stdout, r.stderr);
+    assert!(r.stderr.contains("training: kept"), "{}", r.stderr);
+    let sweep = two.join("sweep");
+    let s = json(&sweep, "sweep.json");
+    let img = image::open(sweep.join("sweep.png")).unwrap();
+    assert!(img.width() >= 800);
+    let n_aps = s["n_aps"].as_u64().unwrap() as usize;
+    let points = s["points"].as_array().unwrap();
+    assert_eq!(points.len(), 4);
+    let rmse = |p: &serde_json::Value, m: &str| p["methods"][m]["rmse_m"].as_f64().unwrap();
+    let mut wifi = [0.0; 2];
+    for p in points {
+        let changes = p["changes"].as_array().unwrap().len();
+        let full = p["fraction"].as_f64().unwrap() == 1.0;
+        assert_eq!(changes, if full { n_aps } else { 0 }, "{p}");
+        // Only the radio changes between sweep points: the photos and so f_v are the same.
+        assert_eq!(rmse(p, "visual"), rmse(&points[0], "visual"));
+        wifi[full as usize] += rmse(p, "wifi") / 2.0;
+    }
+    assert!(
+        wifi[1] > wifi[0],
+        "reconfiguring every AP should hurt WiFi: RMSE {} m at 0 %, {} m at 100 %",
+        wifi[0],
+        wifi[1]
+    );
+}

@@ -1,0 +1,213 @@
+//! The paper's experiment end to end in one directory, stage by stage: the survey on the
+//! survey day, training, the test run on each test day, every method evaluated, the report.
+//! Each stage's output is kept; a rerun in the same directory skips the finished stages and
+//! resumes an interrupted one (the recorder and the training resume to the same bytes).
+//!
+//! ```text
+//! OUT/survey/            survey dataset (the survey day)
+//! OUT/model/             trained model (f_w, f_v, f_wv)
+//! OUT/test/DAY/          query dataset of each test day
+//! OUT/results/DAY/       metrics.json and estimates.json of each test day
+//! OUT/report/            the report on the main (last) test day: metrics.json, report.md, PNGs
+//! OUT/sweep/             `wivi sweep`: its query datasets, sweep.json, sweep.png
+//! ```
+
+mod console;
+pub mod stages;
+
+pub use console::Console;
+pub use stages::same_experiment;
+
+use crate::cmd::test::{evaluate_dataset, TestOutcome};
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use wivi_localizer::methods::{Fingerprints, DEFAULT_FLOOR_DBM};
+use wivi_localizer::model::Model;
+use wivi_localizer::train::TrainSettings;
+use wivi_localizer::Dataset;
+use wivi_sim::scenario::Scenario;
+
+/// Where a run keeps each stage's output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunLayout {
+    /// The run directory.
+    pub root: PathBuf,
+}
+
+impl RunLayout {
+    /// The survey dataset.
+    pub fn survey(&self) -> PathBuf {
+        self.root.join("survey")
+    }
+
+    /// The model directory.
+    pub fn model(&self) -> PathBuf {
+        self.root.join("model")
+    }
+
+    /// The query dataset of test day `day`.
+    pub fn test(&self, day: &str) -> PathBuf {
+        self.root.join("test").join(day)
+    }
+
+    /// The evaluation files of test day `day`.
+    pub fn results(&self, day: &str) -> PathBuf {
+        self.root.join("results").join(day)
+    }
+
+    /// The report directory.
+    pub fn report(&self) -> PathBuf {
+        self.root.join("report")
+    }
+
+    /// The sweep directory.
+    pub fn sweep(&self) -> PathBuf {
+        self.root.join("sweep")
+    }
+}
+
+/// The directory a run of `scenario` goes to by default: `runs/NAME-SEED`.
+pub fn default_out(scenario: &Scenario) -> PathBuf {
+    PathBuf::from("runs").join(format!("{}-{}", scenario.file.name, scenario.seeds.master))
+}
+
+/// One test day's evaluation.
+#[derive(Debug)]
+pub struct DayResult {
+    /// The day's name.
+    pub day: String,
+    /// Its query dataset's directory.
+    pub dir: PathBuf,
+    /// The query dataset.
+    pub queries: Dataset,
+    /// The evaluation and its files.
+    pub outcome: TestOutcome,
+}
+
+/// How long each stage took, in seconds (for the terminal, not for the report).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StageTimes {
+    /// `(stage, seconds)` in the order run.
+    pub stages: Vec<(String, f64)>,
+}
+
+impl StageTimes {
+    fn add(&mut self, stage: impl Into<String>, since: Instant) {
+        self.stages
+            .push((stage.into(), since.elapsed().as_secs_f64()));
+    }
+}
+
+/// An experiment: a scenario run in one directory.
+pub struct Experiment {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its directory layout.
+    pub layout: RunLayout,
+    /// The training settings (the scenario's `[train]` table).
+    pub settings: TrainSettings,
+}
+
+/// What the stages up to training produce: the survey, its directory and the model.
+pub struct Trained {
+    /// The survey dataset.
+    pub survey: Dataset,
+    /// The model.
+    pub model: Model,
+    /// The survey's fingerprints, for k-NN.
+    pub fingerprints: Fingerprints,
+}
+
+impl Experiment {
+    /// The experiment of `scenario` in `out`.
+    pub fn new(scenario: Scenario, out: &Path) -> Experiment {
+        let settings = scenario.train_settings();
+        Experiment {
+            scenario,
+            layout: RunLayout {
+                root: out.to_path_buf(),
+            },
+            settings,
+        }
+    }
+
+    /// The main test day: the last test day of the scenario.
+    pub fn main_test_day(&self) -> Result<String> {
+        match self.scenario.test_days().last() {
+            Some(d) => Ok(d.name.clone()),
+            None => bail!(
+                "{}: days: has no test day besides the survey's (\"{}\"); add a [[days]] table",
+                self.scenario.path.display(),
+                self.scenario.survey_day().name
+            ),
+        }
+    }
+
+    /// Survey and training, each kept from an earlier run when finished there.
+    pub fn train(&self, console: &Console, times: &mut StageTimes) -> Result<Trained> {
+        let t = Instant::now();
+        let survey = stages::survey(self, console)?;
+        times.add("survey", t);
+        let t = Instant::now();
+        let model = stages::model(self, &survey, console)?;
+        times.add("training", t);
+        let fingerprints = Fingerprints::new(&survey, DEFAULT_FLOOR_DBM);
+        Ok(Trained {
+            survey,
+            model,
+            fingerprints,
+        })
+    }
+
+    /// Every stage: survey, training, each test day recorded and evaluated, the report.
+    pub fn run(&self, console: &Console) -> Result<(Vec<DayResult>, StageTimes)> {
+        let main_day = self.main_test_day()?;
+        let mut times = StageTimes::default();
+        let trained = self.train(console, &mut times)?;
+        let mut results = Vec::new();
+        for day in self.scenario.test_days() {
+            let t = Instant::now();
+            let dir = self.layout.test(&day.name);
+            let queries = stages::query(&self.scenario, &day.name, &dir, console)?;
+            times.add(format!("test run {}", day.name), t);
+            let t = Instant::now();
+            let outcome = self.evaluate(&trained, &queries, &dir)?;
+            let res = self.layout.results(&day.name);
+            wivi_localizer::evaluation::write_report(&res, &outcome.metrics, &outcome.estimates)
+                .with_context(|| format!("cannot write {}", res.display()))?;
+            times.add(format!("evaluation {}", day.name), t);
+            results.push(DayResult {
+                day: day.name.clone(),
+                dir,
+                queries,
+                outcome,
+            });
+        }
+        let t = Instant::now();
+        let main = results
+            .iter()
+            .position(|r| r.day == main_day)
+            .unwrap_or(results.len() - 1);
+        crate::report::write(self, &trained, &results, main, &self.layout.report())?;
+        times.add("report", t);
+        Ok((results, times))
+    }
+
+    /// Every method on `queries` (read from `dir`) with the trained model and fingerprints.
+    pub fn evaluate(
+        &self,
+        trained: &Trained,
+        queries: &Dataset,
+        dir: &Path,
+    ) -> Result<TestOutcome> {
+        evaluate_dataset(
+            Some(&trained.model),
+            Some(&trained.fingerprints),
+            queries,
+            dir,
+            &[],
+        )
+        .with_context(|| format!("cannot evaluate on {}", dir.display()))
+    }
+}

@@ -1,0 +1,258 @@
+//! `report.md`: what was run, the figures of every method, the paper's beside them, the
+//! figures, and what the simulation models and leaves out.
+
+use super::{FIGURES, MAIN_METHODS};
+use crate::experiment::{DayResult, Experiment, Trained};
+use std::fmt::Write;
+use wivi_localizer::evaluation::Evaluation;
+use wivi_localizer::metrics::PaperMethod;
+
+fn m2(v: f64) -> String {
+    format!("{v:.2}")
+}
+
+fn pct(v: f64) -> String {
+    format!("{:.0}%", 100.0 * v)
+}
+
+fn opt(v: Option<f64>, f: fn(f64) -> String) -> String {
+    v.map_or("–".to_string(), f)
+}
+
+/// The table of every method × figure, in evaluation order.
+fn methods_table(e: &Evaluation) -> String {
+    let mut s = String::from(
+        "| method | RMSE | MAE | STD | mean | median | p90 | max | ≤1 m | ≤2 m | ≤3 m |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for m in &e.methods {
+        let f = &m.summary;
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            m.name,
+            m2(f.rmse_m),
+            m2(f.mae_m),
+            m2(f.std_m),
+            m2(f.mean_m),
+            m2(f.median_m),
+            m2(f.p90_m),
+            m2(f.max_m),
+            pct(f.under_1m),
+            pct(f.under_2m),
+            pct(f.under_3m)
+        );
+    }
+    s
+}
+
+/// The paper's figures beside wivi's for the methods the paper reports.
+fn paper_table(r: &DayResult) -> String {
+    let metrics = &r.outcome.metrics;
+    let paper = &metrics.paper;
+    let none = PaperMethod::default();
+    let mut s = format!(
+        "| method | paper RMSE, one trajectory | paper RMSE / MAE / STD, {} points | paper ≤2 m | paper max | wivi RMSE | wivi MAE | wivi STD | wivi ≤2 m | wivi max |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        paper.comparison_n_test
+    );
+    for name in MAIN_METHODS {
+        let t = paper.trajectory.get(name).unwrap_or(&none);
+        let c = paper.comparison.get(name).unwrap_or(&none);
+        let three = if c.rmse_m.is_some() {
+            format!(
+                "{} / {} / {}",
+                opt(c.rmse_m, m2),
+                opt(c.mae_m, m2),
+                opt(c.std_m, m2)
+            )
+        } else {
+            "–".to_string()
+        };
+        let Some(w) = metrics.methods.get(name) else {
+            continue;
+        };
+        let _ = writeln!(
+            s,
+            "| `{name}` | {} | {three} | {} | {} | {} | {} | {} | {} | {} |",
+            opt(t.rmse_m, m2),
+            opt(t.under_2m, |v| format!("about {}", pct(v))),
+            opt(t.max_m, |v| format!("about {v:.0}")),
+            m2(w.rmse_m),
+            m2(w.mae_m),
+            m2(w.std_m),
+            pct(w.under_2m),
+            m2(w.max_m)
+        );
+    }
+    s
+}
+
+/// What the simulation models and what it leaves out (the radio's and camera's READMEs).
+const SIMULATION: &str = "\
+## What the simulation models, and what it leaves out
+
+wivi reproduces the paper's experiment, not its numbers: nothing in the simulation or the
+localizer was tuned to come near the paper's figures, which come from a real TIAGo++ robot in
+a real building.
+
+Modelled:
+
+- **The floor** (the scene file): walls by material, doors (open or closed leaves), windows,
+  glass doors, furniture, posters and signs, as one rapier world that the robot, the radio and
+  the camera all use.
+- **The robot**: a TIAGo-like differential-drive base (0.54 m across, 1 m/s, turns in place)
+  that cannot pass through walls or furniture, driven along planned paths; its ground-truth
+  pose (the paper's LiDAR SLAM) is the simulator's with a few centimetres and a degree of
+  Gaussian noise.
+- **WiFi** per logical AP and scan: log-distance path loss from the Friis loss at 1 m, the
+  COST 231 multi-wall loss of every wall, door and piece of furniture the direct ray crosses,
+  spatially correlated shadowing (Gudmundson: a static field and one drawn afresh each day),
+  Rician (line of sight) or Rayleigh fading averaged over the 20 MHz band and correlated in
+  time, slow drift of each AP over hours and days, people and the robot's body in the ray, and
+  the card: 1 dB rounding, sensitivity, missed readings. The changes between days (APs removed,
+  moved, replaced with new BSSIDs, re-powered; furniture moved; posters replaced) are scenario
+  data.
+- **The camera**: TIAGo's head camera (1.25 m, 60° field of view) rendered with wgpu (Vulkan,
+  lavapipe on a CPU), supersampled and box-filtered to 58 × 58: procedural textures, furniture,
+  door signs, posters, walking people as simple figures, ceiling lights and daylight from the
+  windows, glass that shows the outside by day and reflects the room at night.
+
+Left out:
+
+- **Radio**: one direct ray per link. No reflection, diffraction or multipath geometry beyond
+  the statistical fading; no signal leaking round corners or along corridors (APs two concrete
+  walls away go unheard); the line-of-sight K-factor applies at every distance; the fading
+  depends on time, not on the robot's position; sessions on the same day share that day's
+  shadowing.
+- **Camera**: simple lighting, baked per vertex (no shadows, no light passing from room to
+  room, one bounce factor instead of global illumination); no motion blur, lens distortion,
+  auto exposure or white balance; no sensor noise unless the scenario asks for it; people are
+  simple figures; look-alike rooms are exactly alike apart from their signs and posters.
+- **Robot**: no odometry drift, wheel slip or localization failure; the pose noise is
+  independent from record to record.
+";
+
+/// The whole `report.md`.
+pub fn report_md(
+    exp: &Experiment,
+    trained: &Trained,
+    results: &[DayResult],
+    main: usize,
+) -> String {
+    let sc = &exp.scenario;
+    let r = &results[main];
+    let e = &r.outcome.evaluation;
+    let seed = sc.seeds.master;
+    let mut s = format!("# wivi report: `{}`, seed {seed}\n\n", sc.file.name);
+    if !sc.file.description.is_empty() {
+        let _ = writeln!(s, "{}\n", sc.file.description);
+    }
+    let survey = &trained.survey;
+    let scans = survey.records.first().map_or(0, |r| r.rssi.rows);
+    let photos = survey
+        .records
+        .first()
+        .and_then(|r| r.photos.as_ref())
+        .map_or(0, |p| p.count);
+    let t = &sc.file.test;
+    let st = &exp.settings;
+    let c = &trained.model.config;
+    let _ = writeln!(
+        s,
+        "| | |\n|---|---|\n\
+         | scenario | `{}` (seed {seed}) |\n\
+         | survey | day \"{}\": {} points, {scans} scans and {photos} photos at each (the paper: 1000 and 100) |\n\
+         | test | day \"{}\": {} localization requests along the route, M = {} scans and S = {} photos each |\n\
+         | model | K = {} APs, N = {} cells, inputs {}×{}, features: {:?} standardization, {:?} padding |",
+        sc.path.display(),
+        sc.survey_day().name,
+        survey.records.len(),
+        r.day,
+        e.n_test,
+        t.scans_per_request,
+        t.photos_per_request,
+        c.k,
+        c.n_cells,
+        c.input_side,
+        c.input_side,
+        c.features.standardize,
+        c.features.padding,
+    );
+    let wifi_groups = scans / st.scans_per_query.max(1);
+    let photo_groups = photos / st.photos_per_query.max(1);
+    let all_pairs = wifi_groups * photo_groups.max(1);
+    let pairs = st.pairs_per_point.map_or(all_pairs, |p| p.min(all_pairs));
+    let _ = writeln!(
+        s,
+        "| training | at most {} epochs, stopping after {} epochs without a better validation loss; \
+         batch {}, AdamW {}; {} (WiFi group, photo group) pairs drawn per point of the {} this survey has \
+         ({wifi_groups} × {photo_groups}, {:.0}% of them held out for validation), where the paper trains on all \
+         100 × 100 = 10,000 of its survey's |\n",
+        st.epochs,
+        st.patience,
+        st.batch_size,
+        st.learning_rate,
+        pairs,
+        all_pairs,
+        100.0 * st.val_fraction,
+    );
+    s.push_str("| network | epochs run | kept epoch | training samples | validation accuracy (survey day) |\n|---|---:|---:|---:|---:|\n");
+    for n in &c.networks {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            n.name,
+            n.result.epochs_run,
+            n.result.best_epoch,
+            n.result.train_samples,
+            opt(n.result.val_accuracy, pct)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n## Every method on day \"{}\" ({} test points)\n\nErrors in metres; MAE is the paper's \
+         L1 figure (mean of |x̂−x| + |ŷ−y|); shares are of test points.\n\n{}",
+        r.day,
+        e.n_test,
+        methods_table(e)
+    );
+    let _ = writeln!(
+        s,
+        "## Beside the paper\n\nThe paper's figures (real TIAGo++ robot, test three months after the \
+         survey; \"about\" where read off its figures) and wivi's on day \"{}\". The paper gives \
+         RMSE, MAE and STD over its 98 test points for double layer only, and RMSE on one \
+         trajectory for the four methods.\n\n{}",
+        r.day,
+        paper_table(r)
+    );
+    if results.len() > 1 {
+        s.push_str("## Every test day (RMSE, m)\n\n| method |");
+        for d in results {
+            let _ = write!(s, " {} |", d.day);
+        }
+        s.push_str("\n|---|");
+        s.push_str(&"---:|".repeat(results.len()));
+        s.push('\n');
+        for m in &e.methods {
+            let _ = write!(s, "| `{}` |", m.name);
+            for d in results {
+                let v = d.outcome.metrics.methods.get(&m.name).map(|x| x.rmse_m);
+                let _ = write!(s, " {} |", opt(v, m2));
+            }
+            s.push('\n');
+        }
+        s.push('\n');
+    }
+    s.push_str("## Figures\n\n");
+    for (file, caption) in FIGURES {
+        let _ = writeln!(s, "**{caption}** (`{file}`)\n\n![{caption}]({file})\n");
+    }
+    s.push_str(SIMULATION);
+    s.push_str(
+        "\n## Files\n\n- `metrics.json`: every method's figures and the paper's (schema: \
+         `docs/metrics.md` in the wivi repository).\n- `estimates.json`: the truth and every \
+         method's estimate at each test point.\n- the figures above.\n",
+    );
+    s
+}
