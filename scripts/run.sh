@@ -1,12 +1,10 @@
 #!/usr/bin/env bash
-# wivi's main job: system packages, then the default run. For now (until the end-to-end
-# survey → train → test → report run exists): check the default scene and draw its map into
-# runs/.
+# wivi's main job: system packages, then the paper's experiment end to end (`wivi run` on
+# scenarios/three-months.toml): survey, training, the test day, every method, the report in
+# runs/three-months-20240917/report/. A rerun keeps the finished stages.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-system.sh
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 cargo build --release -p wivi
-mkdir -p runs
-./target/release/wivi scene check scenes/teaching-building.toml
-./target/release/wivi scene map scenes/teaching-building.toml --out runs/teaching-building-map.png
+./target/release/wivi run "$@"

@@ -8,8 +8,9 @@ use std::process::ExitCode;
 #[command(name = "wivi", version, about, long_about = None)]
 struct Cli {
     /// Threads for every parallel part (network kernels, candle, the camera's filter,
-    /// lavapipe) [default: RAYON_NUM_THREADS, else every core]. Results do not depend on it.
-    #[arg(long, global = true)]
+    /// lavapipe), given before the command: `wivi --threads 1 run` [default:
+    /// RAYON_NUM_THREADS, else every core]. Results do not depend on it.
+    #[arg(long)]
     threads: Option<usize>,
     #[command(subcommand)]
     command: Command,

@@ -149,3 +149,40 @@ pub fn model(exp: &Experiment, survey: &Dataset, console: &Console) -> Result<Mo
     // The model as saved: a fresh run and a resumed one predict from the same bytes.
     Model::load(&dir).context("cannot load the model just trained")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn quick() -> (Scenario, String) {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/quick.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        (Scenario::parse(&text, &path).unwrap(), text)
+    }
+
+    #[test]
+    fn a_recording_is_kept_across_edits_that_do_not_change_it() {
+        let (s, text) = quick();
+        assert!(same_experiment(&text, &s, "day0", true));
+        assert!(same_experiment(&text, &s, "day90", false));
+        // Training settings and the description are not part of any recording.
+        let edited = text
+            .replace("epochs = 10", "epochs = 3")
+            .replace("description = \"", "description = \"edited: ");
+        assert!(same_experiment(&edited, &s, "day0", true));
+        assert!(same_experiment(&edited, &s, "day90", false));
+        // A test-day change leaves the survey but not the test run.
+        let moved = text.replace("remove = \"AP-07\"", "remove = \"AP-08\"");
+        assert!(same_experiment(&moved, &s, "day0", true));
+        assert!(!same_experiment(&moved, &s, "day90", false));
+        // The test protocol is not part of the survey; the survey's size is part of both.
+        let denser = text.replace("request_every_m = 3.0", "request_every_m = 2.0");
+        assert!(same_experiment(&denser, &s, "day0", true));
+        assert!(!same_experiment(&denser, &s, "day90", false));
+        let more = text.replace("scans_per_point = 200", "scans_per_point = 300");
+        assert!(!same_experiment(&more, &s, "day0", true));
+        assert!(!same_experiment(&more, &s, "day90", false));
+        assert!(!same_experiment("not toml [", &s, "day0", true));
+    }
+}

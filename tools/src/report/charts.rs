@@ -57,6 +57,7 @@ pub fn errors_per_point(path: &Path, title: &str, lines: &[Line]) -> Result<()> 
             .configure_mesh()
             .x_desc("test point (request order)")
             .y_desc("error distance (m)")
+            .x_label_formatter(&|v| format!("{v:.0}"))
             .light_line_style(BLACK.mix(0.06))
             .bold_line_style(BLACK.mix(0.15))
             .label_style((FAMILY, 13))

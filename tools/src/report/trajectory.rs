@@ -71,7 +71,7 @@ pub fn trajectory_figure(
                     }))
                     .map_err(plot_error)?;
                 chart
-                    .draw_series([PathElement::new(tru.clone(), BLACK.stroke_width(3))])
+                    .draw_series([PathElement::new(tru.clone(), BLACK.stroke_width(2))])
                     .map_err(plot_error)?;
                 chart
                     .draw_series(tru.iter().map(|&p| Circle::new(p, 3, BLACK.filled())))
@@ -81,7 +81,7 @@ pub fn trajectory_figure(
                     .draw_series([PathElement::new(est.clone(), c.mix(0.7).stroke_width(2))])
                     .map_err(plot_error)?;
                 chart
-                    .draw_series(est.iter().map(|&p| Circle::new(p, 4, c.filled())))
+                    .draw_series(est.iter().map(|&p| Circle::new(p, 5, c.filled())))
                     .map_err(plot_error)?;
                 Ok(())
             })?;

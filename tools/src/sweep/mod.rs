@@ -285,3 +285,37 @@ mod tests {
         );
     }
 }
+
+#[cfg(test)]
+mod variant_tests {
+    use super::*;
+    use std::path::PathBuf;
+    use wivi_sim::radio::apply_ap_changes;
+
+    #[test]
+    fn a_sweep_day_has_exactly_the_changes_the_sweep_records() {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/quick.toml");
+        let s = Scenario::load(&path).unwrap();
+        let n = s.scene.access_points.len();
+        for (fraction, seed_index) in [(0.0, 0), (0.5, 0), (0.5, 1), (1.0, 2)] {
+            let v = variant(&s, "day90", fraction, 10.0, seed_index).unwrap();
+            let day = v.day("day90").unwrap();
+            assert!(day.changes.aps.is_empty());
+            let seed = Seeds::for_day(v.seeds.changes, "day90");
+            let changes = random_reconfiguration(&s.scene, fraction, 10.0, seed);
+            assert_eq!(changes.len(), (fraction * n as f32).round() as usize);
+            let expected = apply_ap_changes(&s.scene, &changes, seed).unwrap();
+            let got = v.day_scene(day).unwrap();
+            assert_eq!(got.access_points, expected.access_points);
+            // The rest of the day (furniture, posters) and the survey day are as in the file.
+            assert_eq!(got.furniture, s.day_scene(s.day("day90").unwrap()).unwrap().furniture);
+            assert_eq!(v.survey_day(), s.survey_day());
+        }
+        let a = variant(&s, "day90", 0.5, 10.0, 0).unwrap();
+        let b = variant(&s, "day90", 0.5, 10.0, 1).unwrap();
+        assert_ne!(a.seeds.changes, b.seeds.changes);
+        assert_ne!(a.seeds.radio_measurement, b.seeds.radio_measurement);
+        assert_eq!(a.seeds.camera, s.seeds.camera);
+        assert!(variant(&s, "day7", 0.5, 10.0, 0).is_err());
+    }
+}
