@@ -5,6 +5,7 @@ use super::{FIGURES, MAIN_METHODS};
 use crate::experiment::{DayResult, Experiment, Trained};
 use std::fmt::Write;
 use wivi_localizer::evaluation::Evaluation;
+use wivi_localizer::features::{Padding, Standardize};
 use wivi_localizer::metrics::PaperMethod;
 
 fn m2(v: f64) -> String {
@@ -164,7 +165,7 @@ pub fn report_md(
          | scenario | `{}` (seed {seed}) |\n\
          | survey | day \"{}\": {} points, {scans} scans and {photos} photos at each (the paper: 1000 and 100) |\n\
          | test | day \"{}\": {} localization requests along the route, M = {} scans and S = {} photos each |\n\
-         | model | K = {} APs, N = {} cells, inputs {}×{}, features: {:?} standardization, {:?} padding |",
+         | model | K = {} APs, N = {} cells, inputs {}×{}, features: {} standardization, {} padding |",
         sc.path.display(),
         sc.survey_day().name,
         survey.records.len(),
@@ -176,8 +177,14 @@ pub fn report_md(
         c.n_cells,
         c.input_side,
         c.input_side,
-        c.features.standardize,
-        c.features.padding,
+        match c.features.standardize {
+            Standardize::PerQuery => "per-query",
+            Standardize::Survey => "survey",
+        },
+        match c.features.padding {
+            Padding::ZeroRows => "zero-row",
+            Padding::ZeroBeforeDft => "zero-before-DFT",
+        },
     );
     let wifi_groups = scans / st.scans_per_query.max(1);
     let photo_groups = photos / st.photos_per_query.max(1);

@@ -308,7 +308,10 @@ mod variant_tests {
             let got = v.day_scene(day).unwrap();
             assert_eq!(got.access_points, expected.access_points);
             // The rest of the day (furniture, posters) and the survey day are as in the file.
-            assert_eq!(got.furniture, s.day_scene(s.day("day90").unwrap()).unwrap().furniture);
+            assert_eq!(
+                got.furniture,
+                s.day_scene(s.day("day90").unwrap()).unwrap().furniture
+            );
             assert_eq!(v.survey_day(), s.survey_day());
         }
         let a = variant(&s, "day90", 0.5, 10.0, 0).unwrap();
