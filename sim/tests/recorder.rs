@@ -17,8 +17,12 @@ fn small(dir: &Path) -> Scenario {
     let text = std::fs::read_to_string(repo().join("scenarios/quick.toml"))
         .unwrap()
         .replace("every = 3", "every = 6")
-        .replace("scans_per_point = 60", "scans_per_point = 40")
-        .replace("photos_per_point = 12", "photos_per_point = 8");
+        .replace("scans_per_point = 200", "scans_per_point = 40")
+        .replace("photos_per_point = 100", "photos_per_point = 8");
+    assert!(
+        text.contains("scans_per_point = 40") && text.contains("photos_per_point = 8"),
+        "quick.toml changed: the small survey edit no longer applies"
+    );
     let path = dir.join("small.toml");
     let text = text.replace(
         "scene = \"../scenes/teaching-building.toml\"",

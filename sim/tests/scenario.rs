@@ -61,7 +61,7 @@ fn bad_scenarios_name_the_file_and_the_field() {
     let cases: Vec<(String, &str)> =
         vec![
         (
-            q.replace("scans_per_point = 60", "scans_per_point = 0"),
+            q.replace("scans_per_point = 200", "scans_per_point = 0"),
             "bad.toml: survey.scans_per_point: must be at least 1",
         ),
         (
@@ -118,6 +118,7 @@ fn bad_scenarios_name_the_file_and_the_field() {
         ),
     ];
     for (text, want) in &cases {
+        assert_ne!(text, &q, "the edit for «{want}» no longer matches quick.toml");
         let got = error_of(text);
         let got = got
             .split_once("scenarios/")
@@ -126,9 +127,12 @@ fn bad_scenarios_name_the_file_and_the_field() {
         assert!(!got.contains('\n'), "{got}");
     }
     // Unknown fields and wrong types name the line.
-    let typo = error_of(&q.replace("scans_per_point = 60", "scans_per_pt = 60"));
+    let typo_text = q.replace("scans_per_point = 200", "scans_per_pt = 200");
+    assert_ne!(typo_text, q);
+    let line = 1 + q.lines().position(|l| l.starts_with("scans_per_point")).unwrap();
+    let typo = error_of(&typo_text);
     assert!(
-        typo.contains("bad.toml: line 30: unknown field `scans_per_pt`"),
+        typo.contains(&format!("bad.toml: line {line}: unknown field `scans_per_pt`")),
         "{typo}"
     );
 }

@@ -27,8 +27,12 @@ fn small_scenario(dir: &Path) -> PathBuf {
             &format!("scene = {:?}", scene.display().to_string()),
         )
         .replace("every = 3", "every = 6")
-        .replace("scans_per_point = 60", "scans_per_point = 40")
-        .replace("photos_per_point = 12", "photos_per_point = 8");
+        .replace("scans_per_point = 200", "scans_per_point = 40")
+        .replace("photos_per_point = 100", "photos_per_point = 8");
+    assert!(
+        text.contains("scans_per_point = 40") && text.contains("photos_per_point = 8"),
+        "quick.toml changed: the small survey edit no longer applies"
+    );
     let path = dir.join("small.toml");
     std::fs::write(&path, text).unwrap();
     path
