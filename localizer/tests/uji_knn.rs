@@ -42,7 +42,9 @@ fn knn_on_imported_uji_data_reproduces_the_readme_figures() {
     // 15 sets × 48 points × 12 scans, less the 6 labelled floor 0.
     assert_eq!(scans, 15 * 48 * 12 - 6);
     let fp = Fingerprints::new(&survey, -105.0);
-    let knn = [parse("knn_scans_3").unwrap()];
+    // The README's k-NN, and wivi's `knn` (on each reference point's mean fingerprint), which
+    // must beat the README's month-04 figure, the bar (measured: 2.91 m).
+    let knn = [parse("knn_scans_3").unwrap(), parse("knn").unwrap()];
     for (month, rmse_m, mean_m) in [(1, 2.86, 2.35), (4, 2.98, 2.41)] {
         let queries = uji::import(&root, &opts(month, Split::Test)).unwrap();
         assert_eq!(queries.records.len(), 3120);
@@ -72,6 +74,16 @@ fn knn_on_imported_uji_data_reproduces_the_readme_figures() {
             (s.mean_m - mean_m).abs() < 0.01,
             "mean {} vs {mean_m}",
             s.mean_m
+        );
+        let cell_means = e.methods[1].summary;
+        eprintln!(
+            "month {month:02}: knn on cell means RMSE {:.3} m",
+            cell_means.rmse_m
+        );
+        assert!(
+            cell_means.rmse_m < rmse_m,
+            "knn on cell means: RMSE {} m, not below the README's {rmse_m} m",
+            cell_means.rmse_m
         );
     }
 }

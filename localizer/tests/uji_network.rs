@@ -29,6 +29,13 @@ fn uji_root() -> Option<PathBuf> {
         .find(|p| p.join("db").is_dir())
 }
 
+/// `WIVI_UJI_M`: scans per query M for training and for the test queries (default 1).
+fn scans_per_query_override() -> Option<usize> {
+    std::env::var("WIVI_UJI_M")
+        .ok()
+        .and_then(|v| v.parse().ok())
+}
+
 /// The training settings of this evaluation, `WIVI_UJI_MAX_APS` and `WIVI_UJI_SIDE`
 /// overriding the AP count and input side for experiments.
 fn settings() -> TrainSettings {
@@ -46,6 +53,9 @@ fn settings() -> TrainSettings {
     {
         s.max_aps = n;
     }
+    if let Some(m) = scans_per_query_override() {
+        s.scans_per_query = m;
+    }
     if let Some(n) = std::env::var("WIVI_UJI_SIDE")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -62,10 +72,11 @@ fn the_wifi_network_on_uji_months_01_and_04() {
         eprintln!("skipped: the UJI data (shared/data/uji-longterm) is not on this machine");
         return;
     };
+    let m = scans_per_query_override().unwrap_or(1);
     let opts = |month, split| UjiOptions {
         month,
         split,
-        scans_per_query: 1,
+        scans_per_query: m,
     };
     let survey = uji::import(&root, &opts(1, Split::Train)).unwrap();
     let s = settings();

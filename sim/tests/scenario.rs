@@ -118,7 +118,10 @@ fn bad_scenarios_name_the_file_and_the_field() {
         ),
     ];
     for (text, want) in &cases {
-        assert_ne!(text, &q, "the edit for «{want}» no longer matches quick.toml");
+        assert_ne!(
+            text, &q,
+            "the edit for «{want}» no longer matches quick.toml"
+        );
         let got = error_of(text);
         let got = got
             .split_once("scenarios/")
@@ -129,10 +132,15 @@ fn bad_scenarios_name_the_file_and_the_field() {
     // Unknown fields and wrong types name the line.
     let typo_text = q.replace("scans_per_point = 200", "scans_per_pt = 200");
     assert_ne!(typo_text, q);
-    let line = 1 + q.lines().position(|l| l.starts_with("scans_per_point")).unwrap();
+    let line = 1 + q
+        .lines()
+        .position(|l| l.starts_with("scans_per_point"))
+        .unwrap();
     let typo = error_of(&typo_text);
     assert!(
-        typo.contains(&format!("bad.toml: line {line}: unknown field `scans_per_pt`")),
+        typo.contains(&format!(
+            "bad.toml: line {line}: unknown field `scans_per_pt`"
+        )),
         "{typo}"
     );
 }

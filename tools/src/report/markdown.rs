@@ -134,6 +134,102 @@ Left out:
   independent from record to record.
 ";
 
+/// "What this run shows": plain sentences computed from the figures, nothing interpreted
+/// beyond them: the best method, the paper's claims about its four methods checked one by
+/// one on the main day, and how the main methods changed from the first test day to the main
+/// one.
+fn findings(results: &[DayResult], main: usize) -> String {
+    let r = &results[main];
+    let e = &r.outcome.evaluation;
+    let rmse = |d: &DayResult, name: &str| d.outcome.metrics.methods.get(name).map(|m| m.rmse_m);
+    let mut s = String::from(
+        "## What this run shows
+
+",
+    );
+    let mut ranked: Vec<(&str, f64)> = e
+        .methods
+        .iter()
+        .map(|m| (m.name.as_str(), m.summary.rmse_m))
+        .filter(|(_, v)| v.is_finite())
+        .collect();
+    ranked.sort_by(|a, b| a.1.total_cmp(&b.1));
+    if let Some((best, v)) = ranked.first() {
+        let place = ranked.iter().position(|(n, _)| *n == "double_layer");
+        let _ = write!(
+            s,
+            "- On day \"{}\" the lowest RMSE of the {} methods is `{best}`'s, {v:.2} m",
+            r.day,
+            ranked.len()
+        );
+        match place {
+            Some(i) if ranked[i].0 != *best => {
+                let _ = writeln!(
+                    s,
+                    "; `double_layer` comes {} with {:.2} m.",
+                    ordinal(i + 1),
+                    ranked[i].1
+                );
+            }
+            _ => s.push_str(".\n"),
+        }
+    }
+    // The paper's claims: double layer below each of the other three (its trajectory figure).
+    let paper = |name: &str| {
+        r.outcome
+            .metrics
+            .paper
+            .trajectory
+            .get(name)
+            .and_then(|m| m.rmse_m)
+    };
+    for other in ["wifi", "visual", "first_layer"] {
+        if let (Some(d), Some(o)) = (rmse(r, "double_layer"), rmse(r, other)) {
+            let claim = match (paper("double_layer"), paper(other)) {
+                (Some(pd), Some(po)) => format!(" ({pd:.2} m against {po:.2} m on its trajectory)"),
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                s,
+                "- The paper's double layer beats {other} alone{claim}; here it {}: {d:.2} m \
+                 against {o:.2} m.",
+                if d < o { "does" } else { "does not" }
+            );
+        }
+    }
+    if results.len() > 1 && main != 0 {
+        let first = &results[0];
+        let mut parts = Vec::new();
+        for name in ["wifi", "visual", "double_layer", "knn_scans"] {
+            if let (Some(a), Some(b)) = (rmse(first, name), rmse(r, name)) {
+                parts.push(format!("`{name}` {a:.2} → {b:.2} m"));
+            }
+        }
+        if !parts.is_empty() {
+            let _ = writeln!(
+                s,
+                "- From day \"{}\" to day \"{}\" the RMSE went: {}.",
+                first.day,
+                r.day,
+                parts.join(", ")
+            );
+        }
+    }
+    s.push('\n');
+    s
+}
+
+fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (1, 11) | (2, 12) | (3, 13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
+}
+
 /// The whole `report.md`.
 pub fn report_md(
     exp: &Experiment,
@@ -251,6 +347,7 @@ pub fn report_md(
         }
         s.push('\n');
     }
+    s.push_str(&findings(results, main));
     s.push_str("## Figures\n\n");
     for (file, caption) in FIGURES {
         let _ = writeln!(s, "**{caption}** (`{file}`)\n\n![{caption}]({file})\n");
