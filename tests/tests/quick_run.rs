@@ -79,6 +79,14 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
         }
     }
     let rmse = |name: &str| methods[name]["rmse_m"].as_f64().unwrap();
+    // report.md checks the paper's claims with this run's figures.
+    let md = String::from_utf8(read(&report, "report.md")).unwrap();
+    let claim = format!(
+        "here it does: {:.2} m against {:.2} m",
+        rmse("double_layer"),
+        rmse("wifi")
+    );
+    assert!(md.contains("## What this run shows") && md.contains(&claim), "{md}");
     assert!(
         rmse("double_layer") < rmse("wifi"),
         "double_layer RMSE {} m is not below wifi's {} m",
