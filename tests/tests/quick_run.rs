@@ -86,7 +86,10 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
         rmse("double_layer"),
         rmse("wifi")
     );
-    assert!(md.contains("## What this run shows") && md.contains(&claim), "{md}");
+    assert!(
+        md.contains("## What this run shows") && md.contains(&claim),
+        "{md}"
+    );
     assert!(
         rmse("double_layer") < rmse("wifi"),
         "double_layer RMSE {} m is not below wifi's {} m",

@@ -83,9 +83,24 @@ pub fn method_color(name: &str, fallback: usize) -> RGBColor {
         "visual" => category(1),
         "first_layer" => category(4),
         "double_layer" => RGBColor(0xc0, 0x10, 0x10),
-        _ => category([3, 6, 8, 5, 9, 7, 0, 1][fallback % 8]),
+        _ => OTHER_COLORS[fallback % OTHER_COLORS.len()],
     }
 }
+
+/// Colours of the other methods, none of them the main four's: the rest of Tableau 10 but
+/// its red (too near double layer's), then four from ColorBrewer's Dark2 (Brewer, 2002).
+const OTHER_COLORS: [RGBColor; 10] = [
+    crate::plot::palette::CATEGORY[3],
+    crate::plot::palette::CATEGORY[6],
+    crate::plot::palette::CATEGORY[8],
+    crate::plot::palette::CATEGORY[5],
+    crate::plot::palette::CATEGORY[9],
+    crate::plot::palette::CATEGORY[7],
+    RGBColor(0x1b, 0x9e, 0x77),
+    RGBColor(0x75, 0x70, 0xb3),
+    RGBColor(0x66, 0x66, 0x66),
+    RGBColor(0xa6, 0x76, 0x1d),
+];
 
 fn find<'a>(methods: &'a [MethodResult], name: &str) -> Option<&'a MethodResult> {
     methods.iter().find(|m| m.name == name)
