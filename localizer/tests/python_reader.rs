@@ -73,7 +73,9 @@ fn dataset(k: usize, photos: usize) -> Dataset {
                         .map(|j| ((j * 13 + id * 29 + j / (w * h * 3) as usize * 71) % 256) as u8)
                         .collect(),
                 }),
-                photo_yaw_rad: (0..photos).map(|p| p as f64 * 1.5708).collect(),
+                photo_yaw_rad: (0..photos)
+                    .map(|p| p as f64 * std::f64::consts::FRAC_PI_2)
+                    .collect(),
                 photo_t_s: (0..photos).map(|p| 60.0 * id as f64 + p as f64).collect(),
             }
         })

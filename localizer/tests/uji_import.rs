@@ -7,12 +7,14 @@ use wivi_localizer::dataset::{Dataset, DatasetKind, DEFAULT_NOT_HEARD};
 use wivi_localizer::import::uji::{import, Split, UjiOptions};
 
 /// Writes set `name` of month `mm` under `root`: one scan per row of (rss, (x, y, floor), tms).
-fn write_set(root: &Path, mm: &str, name: &str, rows: &[(&str, (f64, f64, i32), &str)]) {
+/// One scan of a set: RSS row, (x, y, floor), timestamp.
+type Row<'a> = (&'a str, (f64, f64, i32), &'a str);
+
+fn write_set(root: &Path, mm: &str, name: &str, rows: &[Row]) {
     let dir = root.join("db").join(mm);
     fs::create_dir_all(&dir).unwrap();
-    let join = |f: &dyn Fn(&(&str, (f64, f64, i32), &str)) -> String| {
-        rows.iter().map(f).collect::<Vec<_>>().join("\n") + "\n"
-    };
+    let join =
+        |f: &dyn Fn(&Row) -> String| rows.iter().map(f).collect::<Vec<_>>().join("\n") + "\n";
     fs::write(
         dir.join(format!("{name}rss.csv")),
         join(&|r| r.0.to_string()),

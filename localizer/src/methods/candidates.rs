@@ -99,9 +99,9 @@ pub fn tang_candidates(cells: &[Cell], p_w: &[f32], s: TangSettings) -> Vec<usiz
     }
     let w = |i: usize| p_w[i] as f64 / total;
     let (mut mx, mut my) = (0.0, 0.0);
-    for i in 0..cells.len() {
-        mx += w(i) * cells[i].x_m;
-        my += w(i) * cells[i].y_m;
+    for (i, c) in cells.iter().enumerate() {
+        mx += w(i) * c.x_m;
+        my += w(i) * c.y_m;
     }
     let dist = |i: usize| (cells[i].x_m - mx).hypot(cells[i].y_m - my);
     let spread = (0..cells.len())

@@ -123,7 +123,7 @@ impl WifiCard {
     #[inline(always)]
     pub fn report(&self, dbm: f32) -> Option<i16> {
         let v = dbm + self.offset_db;
-        if !(v >= self.sensitivity_dbm) {
+        if v.is_nan() || v < self.sensitivity_dbm {
             return None;
         }
         Some(round_dbm(v).clamp(MIN_RSSI_DBM, MAX_RSSI_DBM))

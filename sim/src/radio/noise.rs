@@ -82,7 +82,8 @@ impl Default for GaussTable {
 }
 
 /// The standard normal quantile of `p` in (0, 1) (P. J. Acklam's rational approximation,
-/// relative error below 1.15e-9).
+/// relative error below 1.15e-9). The coefficients are quoted as published.
+#[allow(clippy::excessive_precision)]
 pub fn inverse_normal_cdf(p: f64) -> f64 {
     const A: [f64; 6] = [
         -3.969683028665376e1,
@@ -145,7 +146,7 @@ pub fn fast_db(x: f32) -> f32 {
     // [√½, √2]: error below 2e-6 (1e-5 dB), and no division.
     let t = m - 1.0;
     let ln_m = -1.175_500_3e-6
-        + t * (1.000_010_0
+        + t * (1.000_01
             + t * (-0.499_773_64
                 + t * (0.332_424_9
                     + t * (-0.256_027_23 + t * (0.221_747_58 + t * -0.136_236_88)))));

@@ -2,7 +2,7 @@
 //! point (geometry, computed once per point), and the card's readings at any time.
 //!
 //! `RSSI = P_tx − PL(d0) − 10·n·log10(d/d0) − Σ wall losses + shadowing (static + today's)
-//! + drift(t) + 10·log10(fading gain(t)) − people in the way − the robot's body`, then
+//! plus drift(t) + 10·log10(fading gain(t)) − people in the way − the robot's body`, then
 //! quantized, dropped below the card's sensitivity or when the scan misses the AP.
 
 use super::body::{BodySector, Person};

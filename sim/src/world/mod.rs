@@ -113,7 +113,7 @@ impl World {
             };
             let (dx, dy) = (block.b[0] - block.a[0], block.b[1] - block.a[1]);
             let len = (dx * dx + dy * dy).sqrt();
-            if !(len > 0.0) {
+            if len.is_nan() || len <= 0.0 {
                 continue;
             }
             solids.push(Solid {
@@ -270,7 +270,7 @@ impl World {
         out.clear();
         let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        if !(len > 0.0) {
+        if len.is_nan() || len <= 0.0 {
             return;
         }
         self.walk_segment(a, d, |s, t0, t1| {

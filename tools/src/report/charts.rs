@@ -185,7 +185,8 @@ pub fn metric_bars(path: &Path, title: &str, methods: &[MethodResult]) -> Result
             .axis_desc_style((FAMILY, 14))
             .draw()
             .map_err(plot_error)?;
-        let figures: [(&str, fn(&MethodResult) -> f64); 3] = [
+        type Figure = fn(&MethodResult) -> f64;
+        let figures: [(&str, Figure); 3] = [
             ("RMSE", |m| m.summary.rmse_m),
             ("MAE (L1)", |m| m.summary.mae_m),
             ("STD", |m| m.summary.std_m),
