@@ -142,12 +142,23 @@ fn an_interrupted_write_resumes_after_its_last_record() {
     w.write(&record(0, 5, 12, 4)).unwrap();
     w.write(&record(1, 5, 12, 4)).unwrap();
     drop(w); // interrupted
+             // Killed while writing record 2's RSSI file and the dataset's own file: temporaries left.
+    let stale = [
+        tmp.path().join("rssi").join(".000002.i16.tmp-4242"),
+        tmp.path().join(".scenario.toml.tmp-4242"),
+    ];
+    for p in &stale {
+        fs::write(p, b"half").unwrap();
+    }
     assert!(Dataset::read(tmp.path())
         .unwrap_err()
         .to_string()
         .contains("interrupted"));
     let mut w = DatasetWriter::create(tmp.path(), m.clone()).unwrap();
     assert_eq!(w.done(), 2);
+    for p in &stale {
+        assert!(!p.exists(), "{} was left", p.display());
+    }
     w.write(&record(2, 5, 12, 4)).unwrap();
     w.finish().unwrap();
     let whole = tempfile::tempdir().unwrap();

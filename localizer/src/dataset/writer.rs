@@ -37,6 +37,11 @@ impl DatasetWriter {
         for sub in ["rssi", "images", ".partial"] {
             fs::create_dir_all(dir.join(sub)).map_err(|e| io(&dir.join(sub), e))?;
         }
+        // A write killed mid-file left its temporary: gone, so that a resumed write ends with
+        // the same files as one that never stopped.
+        for sub in ["", "rssi", "images", ".partial"] {
+            crate::io::remove_stale_temporaries(&dir.join(sub));
+        }
         let template = partial.join("manifest.json");
         let mut pending = manifest.clone();
         pending.records = 0;

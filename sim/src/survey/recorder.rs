@@ -116,7 +116,6 @@ fn record_day(
         photos,
         plan.records.len(),
     );
-    remove_stale_temporaries(out);
     let mut writer = DatasetWriter::create(out, manifest)?;
     write_atomic(&out.join(SCENARIO_COPY), scenario.source.as_bytes()).map_err(|e| {
         wivi_localizer::dataset::DatasetError::new(
@@ -183,24 +182,6 @@ fn record_day(
     }
     writer.finish()?;
     Ok(summary)
-}
-
-/// Removes the temporary files (`.NAME.tmp-PID`, from `write_atomic`) that a run killed
-/// mid-write left in a dataset directory, so a resumed run ends with the same files as one
-/// that never stopped.
-fn remove_stale_temporaries(dir: &Path) {
-    for sub in ["", "rssi", "images", ".partial"] {
-        let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
-            continue;
-        };
-        for e in entries.flatten() {
-            let name = e.file_name();
-            let name = name.to_string_lossy();
-            if name.starts_with('.') && name.contains(".tmp-") {
-                let _ = std::fs::remove_file(e.path());
-            }
-        }
-    }
 }
 
 fn kind_name(kind: DatasetKind) -> &'static str {
