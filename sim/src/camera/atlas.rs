@@ -197,14 +197,15 @@ impl Atlas {
         }
     }
 
-    /// Filters views `0..n` just drawn by `enc`, submits, waits and returns their pixels
-    /// (RGB8, view after view).
+    /// Filters views `0..n` just drawn by `enc` (on the CPU on up to `threads` threads),
+    /// submits, waits and returns their pixels (RGB8, view after view).
     pub fn read(
         &self,
         gpu: &Gpu,
         pipes: &Pipelines,
         mut enc: wgpu::CommandEncoder,
         n: u32,
+        threads: usize,
     ) -> Result<Vec<u8>, CameraError> {
         match &self.readout {
             Readout::Gpu {
@@ -267,7 +268,6 @@ impl Atlas {
                     size: self.size_px,
                     ss: self.ss,
                 };
-                let threads = wivi_localizer::threads::thread_count().min(8);
                 let bytes = *row_bytes as u64 * self.tile as u64 * n as u64;
                 read_back(gpu, read, bytes, |data| {
                     box_filter(data, layout, n, threads)

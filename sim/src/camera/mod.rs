@@ -42,6 +42,7 @@ mod texels;
 mod texture_set;
 mod textures;
 mod visibility;
+mod workers;
 
 pub use conditions::{Conditions, FurnitureMove, Light, Person, PosterChange};
 pub use error::CameraError;
@@ -54,10 +55,11 @@ use mesh::{ChunkGrid, Mesh};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use renderer::{DrawList, GpuMesh, Renderer, ViewSetup, ViewUniform};
+use renderer::{Renderer, ViewSetup, ViewUniform};
 use structure::Ctx;
 use texture_set::{poster_texels, TextureSet};
 use visibility::Visibility;
+use workers::{render_pieces, Worker};
 
 use crate::scene::layout::{wall_blocks, Block};
 use crate::Scene;
@@ -95,10 +97,16 @@ pub struct Camera {
     tex: TextureSet,
     grid: ChunkGrid,
     visibility: Visibility,
-    renderer: Renderer,
-    building: Vec<Option<GpuMesh>>,
-    movable: [Option<GpuMesh>; 2],
-    people: Option<GpuMesh>,
+    /// The devices rendering, the first opened by `new`, the others by the first call with
+    /// views for them.
+    workers: Vec<Worker>,
+    /// Devices wanted (1 on a GPU).
+    devices: usize,
+    /// The building's meshes by pass, the movables (near, far) and the people, kept to
+    /// upload to devices opened later.
+    meshes: [Mesh; 3],
+    movable: (Mesh, Mesh),
+    people: Mesh,
     state: (Vec<FurnitureMove>, Vec<PosterChange>, Vec<Person>),
     stats: MeshStats,
 }
@@ -111,14 +119,11 @@ impl Camera {
         let light = LightField::new(scene, &blocks);
         let tex = TextureSet::new(scene);
         let gpu = gpu::Gpu::open(params.backend)?;
-        let renderer = Renderer::new(
-            gpu,
-            &tex.layers,
-            params.size_px,
-            params.supersample,
-            params.max_views_per_submit,
-            params.filter,
-        )?;
+        let devices = params.devices_for(
+            gpu.info.device_type,
+            wivi_localizer::threads::thread_count(),
+        );
+        let renderer = Self::renderer(gpu, &params, &tex, devices)?;
         let (lo, hi) = scene.bounds();
         let grid = ChunkGrid::new(lo, hi);
         let visibility = Visibility::new(scene, &blocks, grid);
@@ -131,25 +136,14 @@ impl Camera {
         };
         let meshes = scene_mesh::building(&ctx, &light);
         let movable = scene_mesh::movables(&ctx, &light, &[]);
+        let people = scene_mesh::people(&ctx, &light, &[]);
         let stats = MeshStats {
             building_triangles: meshes.iter().map(Mesh::triangles).sum(),
             movable_triangles: movable.0.triangles(),
             chunks: meshes[0].chunks.len(),
             texture_layers: tex.layers.len(),
         };
-        let building = meshes
-            .iter()
-            .enumerate()
-            .map(|(i, m)| {
-                GpuMesh::new(
-                    &renderer.gpu,
-                    m,
-                    i != mesh::Pass::Sky as usize,
-                    i != mesh::Pass::Glass as usize,
-                )
-            })
-            .collect();
-        let movable = upload_movables(&renderer, &movable);
+        let worker = Worker::new(renderer, &meshes, &movable, &people);
         Ok(Camera {
             scene: scene.clone(),
             params,
@@ -158,13 +152,52 @@ impl Camera {
             tex,
             grid,
             visibility,
-            renderer,
-            building,
+            workers: vec![worker],
+            devices,
+            meshes,
             movable,
-            people: None,
+            people,
             state: (Vec::new(), Vec::new(), Vec::new()),
             stats,
         })
+    }
+
+    /// The pipelines, textures and targets of one device, its box filter on its share of
+    /// the threads.
+    fn renderer(
+        gpu: gpu::Gpu,
+        params: &CameraParams,
+        tex: &TextureSet,
+        devices: usize,
+    ) -> Result<Renderer, CameraError> {
+        let mut r = Renderer::new(
+            gpu,
+            &tex.layers,
+            params.size_px,
+            params.supersample,
+            params.max_views_per_submit,
+            params.filter,
+        )?;
+        r.filter_threads = (wivi_localizer::threads::thread_count() / devices).clamp(1, 8);
+        Ok(r)
+    }
+
+    /// Opens the devices wanted for `views` views not opened yet, uploading what the
+    /// current conditions show.
+    fn open_workers(&mut self, views: usize) -> Result<(), CameraError> {
+        let wanted = self.devices.min(views.div_ceil(MIN_PIECE)).max(1);
+        while self.workers.len() < wanted {
+            let gpu = gpu::Gpu::open(self.params.backend)?;
+            let renderer = Self::renderer(gpu, &self.params, &self.tex, self.devices)?;
+            for (i, p) in self.scene.posters.iter().enumerate() {
+                if let Some(change) = effective_change(&self.state.1, &p.id) {
+                    renderer.write_layer(self.tex.posters[i], &poster_texels(p, Some(&change)));
+                }
+            }
+            let w = Worker::new(renderer, &self.meshes, &self.movable, &self.people);
+            self.workers.push(w);
+        }
+        Ok(())
     }
 
     /// The settings the camera was built with.
@@ -174,7 +207,11 @@ impl Camera {
 
     /// The adapter rendering, in words (`llvmpipe (LLVM 15.0.6, 256 bits), Vulkan, CPU`).
     pub fn adapter(&self) -> String {
-        self.renderer.gpu.describe()
+        let d = self.workers[0].renderer.gpu.describe();
+        match self.devices {
+            1 => d,
+            n => format!("{d} ({n} devices side by side)"),
+        }
     }
 
     /// Mesh and texture counts.
@@ -182,14 +219,14 @@ impl Camera {
         self.stats
     }
 
-    /// Triangles drawn (after culling) by the last submit, all its views together.
+    /// Triangles drawn (after culling) by the last `render` call, all its views together.
     pub fn last_triangles(&self) -> u64 {
-        self.renderer.last_triangles
+        self.workers.iter().map(|w| w.triangles).sum()
     }
 
     /// Most views rendered per submit.
     pub fn batch_capacity(&self) -> u32 {
-        self.renderer.capacity
+        self.workers[0].renderer.capacity
     }
 
     /// Renders `views` under `conditions`: `size_px × size_px × 3` bytes per view, RGB8
@@ -227,37 +264,26 @@ impl Camera {
         }
         let size = self.params.size_px as usize;
         let per_view = size * size * 3;
-        let mut out = Vec::with_capacity(views.len() * per_view);
-        let cap = self.renderer.capacity as usize;
-        for batch in setups.chunks_mut(cap) {
-            let mut list = DrawList {
-                opaque: Vec::new(),
-                sky: Vec::new(),
-                glass: Vec::new(),
-            };
-            list.opaque.extend(self.building[0].as_ref());
-            list.opaque.extend(self.movable.iter().flatten());
-            list.opaque.extend(self.people.as_ref());
-            list.glass.extend(self.building[1].as_ref());
-            list.sky.extend(self.building[2].as_ref());
-            let only: Vec<ViewSetup> = batch
-                .iter()
-                .map(|(s, _)| ViewSetup {
-                    uniform: s.uniform,
-                    planes: s.planes,
-                    unit_planes: s.unit_planes,
-                    visible: s.visible.clone(),
-                    cull_triangles: s.cull_triangles,
-                    sees_out: s.sees_out,
-                })
-                .collect();
-            let pixels = self.renderer.render(&only, &list)?;
-            for (k, (_, rng)) in batch.iter_mut().enumerate() {
-                let mut img = pixels[k * per_view..(k + 1) * per_view].to_vec();
-                self.add_noise(&mut img, rng);
-                out.extend_from_slice(&img);
-            }
-        }
+        let mut out = vec![0u8; views.len() * per_view];
+        let (setups, mut rngs): (Vec<ViewSetup>, Vec<ChaCha8Rng>) = setups.into_iter().unzip();
+        self.open_workers(views.len())?;
+        // Pieces small enough that the devices share the call evenly (two each, taken as
+        // they finish), at most one submit's worth.
+        let cap = self.batch_capacity() as usize;
+        let piece = match self.workers.len() {
+            1 => cap,
+            n => views.len().div_ceil(2 * n).clamp(MIN_PIECE, cap),
+        };
+        let sd = self.params.noise.read_noise_dn;
+        render_pieces(
+            &mut self.workers,
+            &setups,
+            &mut rngs,
+            &mut out,
+            per_view,
+            piece,
+            &|img, rng| add_noise(sd, img, rng),
+        )?;
         Ok(out)
     }
 
@@ -271,29 +297,32 @@ impl Camera {
             eye_z_m: self.params.height_m,
         };
         if self.state.0 != c.furniture_moves {
-            let mesh = scene_mesh::movables(&ctx, &self.light, &c.furniture_moves);
-            self.movable = upload_movables(&self.renderer, &mesh);
+            self.movable = scene_mesh::movables(&ctx, &self.light, &c.furniture_moves);
+            for w in &mut self.workers {
+                w.upload_movables(&self.movable);
+            }
             self.state.0 = c.furniture_moves.clone();
         }
         if self.state.1 != c.poster_changes {
-            let effective = |changes: &[PosterChange], id: &str| {
-                changes.iter().rev().find(|ch| ch.id == id).cloned()
-            };
             for (i, p) in self.scene.posters.iter().enumerate() {
                 let (old, new) = (
-                    effective(&self.state.1, &p.id),
-                    effective(&c.poster_changes, &p.id),
+                    effective_change(&self.state.1, &p.id),
+                    effective_change(&c.poster_changes, &p.id),
                 );
                 if old != new {
-                    self.renderer
-                        .write_layer(self.tex.posters[i], &poster_texels(p, new.as_ref()));
+                    let texels = poster_texels(p, new.as_ref());
+                    for w in &self.workers {
+                        w.renderer.write_layer(self.tex.posters[i], &texels);
+                    }
                 }
             }
             self.state.1 = c.poster_changes.clone();
         }
         if self.state.2 != c.people {
-            let mesh = scene_mesh::people(&ctx, &self.light, &c.people);
-            self.people = GpuMesh::new(&self.renderer.gpu, &mesh, true, true);
+            self.people = scene_mesh::people(&ctx, &self.light, &c.people);
+            for w in &mut self.workers {
+                w.upload_people(&self.people);
+            }
             self.state.2 = c.people.clone();
         }
     }
@@ -361,30 +390,28 @@ impl Camera {
             rng,
         )
     }
-
-    fn add_noise(&self, img: &mut [u8], rng: &mut ChaCha8Rng) {
-        let sd = self.params.noise.read_noise_dn;
-        if sd <= 0.0 {
-            return;
-        }
-        let Ok(normal) = Normal::new(0.0f32, sd) else {
-            return;
-        };
-        for px in img.iter_mut() {
-            *px = (*px as f32 + normal.sample(rng)).round().clamp(0.0, 255.0) as u8;
-        }
-    }
 }
 
-/// Distance from the camera to a chunk's centre beyond which furniture is drawn without
-/// its detail (legs, posts, handles), in metres: there they are under a pixel or two wide.
-const DETAIL_M: f32 = 4.0;
+/// Fewest views a device gets from one call when several render side by side: below that,
+/// a second device's thread and submit cost more than they save.
+const MIN_PIECE: usize = 8;
 
-fn upload_movables(r: &Renderer, (near, far): &(Mesh, Mesh)) -> [Option<GpuMesh>; 2] {
-    [
-        GpuMesh::ranged(&r.gpu, near, true, true, 0.0..DETAIL_M),
-        GpuMesh::ranged(&r.gpu, far, true, true, DETAIL_M..f32::INFINITY),
-    ]
+/// The change in force for poster `id`: the last of `changes` naming it.
+fn effective_change(changes: &[PosterChange], id: &str) -> Option<PosterChange> {
+    changes.iter().rev().find(|ch| ch.id == id).cloned()
+}
+
+/// Adds Gaussian read noise of `sd` DN (none when 0) to `img` from `rng`.
+fn add_noise(sd: f32, img: &mut [u8], rng: &mut ChaCha8Rng) {
+    if sd <= 0.0 {
+        return;
+    }
+    let Ok(normal) = Normal::new(0.0f32, sd) else {
+        return;
+    };
+    for px in img.iter_mut() {
+        *px = (*px as f32 + normal.sample(rng)).round().clamp(0.0, 255.0) as u8;
+    }
 }
 
 /// The azimuths (counter-clockwise from east, radians, `lo ≤ hi`) a square view of field of

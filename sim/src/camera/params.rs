@@ -99,6 +99,12 @@ pub struct CameraParams {
     /// that: then every chunk in the view frustum is drawn whole).
     #[serde(default = "default_true")]
     pub occlusion_culling: bool,
+    /// Devices that render the views of one call side by side, each from its own thread,
+    /// when the adapter is the CPU (lavapipe, llvmpipe: each device's vertex work and setup
+    /// run on one thread of its own); 0: the thread count (`--threads`), at most 8. A GPU
+    /// always renders with one. The bytes do not depend on it.
+    #[serde(default)]
+    pub devices: u32,
 }
 
 fn default_true() -> bool {
@@ -135,6 +141,7 @@ impl Default for CameraParams {
             filter: FilterSide::Auto,
             max_views_per_submit: default_batch(),
             occlusion_culling: true,
+            devices: 0,
         }
     }
 }
@@ -195,6 +202,26 @@ impl CameraParams {
                 format!("must lie in 1–4096, is {}", self.max_views_per_submit),
             );
         }
+        if self.devices > MAX_DEVICES {
+            return bad(
+                "devices",
+                format!("must lie in 0–{MAX_DEVICES}, is {}", self.devices),
+            );
+        }
         Ok(())
     }
+
+    /// Devices that render side by side on an adapter of `kind`, with `threads` threads.
+    pub fn devices_for(&self, kind: wgpu::DeviceType, threads: usize) -> usize {
+        if kind != wgpu::DeviceType::Cpu {
+            return 1;
+        }
+        match self.devices {
+            0 => threads.clamp(1, MAX_DEVICES as usize),
+            n => n as usize,
+        }
+    }
 }
+
+/// Most devices a camera renders with side by side.
+pub const MAX_DEVICES: u32 = 8;

@@ -239,6 +239,8 @@ pub struct Renderer {
     pub capacity: u32,
     /// Triangles drawn by the last batch (all views), for profiling.
     pub last_triangles: u64,
+    /// Threads the box filter runs on when it runs on the CPU.
+    pub filter_threads: usize,
 }
 
 /// Layers the texture array gets for `n` wanted: never 1 nor a multiple of 6 (the GL
@@ -348,6 +350,7 @@ impl Renderer {
             gathered: Vec::new(),
             capacity,
             last_triangles: 0,
+            filter_threads: wivi_localizer::threads::thread_count().min(8),
         };
         for (i, t) in layers.iter().enumerate() {
             r.write_layer(i as u32, t);
@@ -499,7 +502,7 @@ impl Renderer {
                 }
             }
         }
-        let out = atlas.read(&self.gpu, &self.pipes, enc, n)?;
+        let out = atlas.read(&self.gpu, &self.pipes, enc, n, self.filter_threads)?;
         self.check()?;
         Ok(out)
     }

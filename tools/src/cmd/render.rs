@@ -102,6 +102,10 @@ pub struct CameraArgs {
     /// away (the same pixels, slower).
     #[arg(long)]
     pub no_culling: bool,
+    /// Devices rendering side by side on a CPU adapter (lavapipe, llvmpipe), each from its
+    /// own thread; 0: the thread count (--threads), at most 8. The same pixels.
+    #[arg(long, default_value_t = 0)]
+    pub devices: u32,
 }
 
 impl CameraArgs {
@@ -116,6 +120,7 @@ impl CameraArgs {
             backend: self.backend.into(),
             filter: self.filter.into(),
             occlusion_culling: !self.no_culling,
+            devices: self.devices,
             ..CameraParams::default()
         }
     }
