@@ -335,6 +335,76 @@ fn the_same_inputs_give_the_same_bytes_whatever_the_batching() {
 }
 
 #[test]
+fn the_same_bytes_whatever_the_devices() {
+    // Views the day's changes touch (the lockers, poster P1, a person), spread over the
+    // call so that every piece, on whichever device, holds some.
+    let views: Vec<View> = (0..48)
+        .map(|i| match i % 4 {
+            0 => view(8.5, 7.6, -90.0),
+            1 => view(8.5, 7.0, 90.0),
+            2 => at(CORRIDOR),
+            _ => view(6.0 + i as f32 * 0.2, 7.2, i as f32 * 30.0),
+        })
+        .collect();
+    let mut changed = Conditions::with_light(Light::Night);
+    changed.furniture_moves.push(FurnitureMove {
+        id: "lockers-1".into(),
+        at: [10.6, 6.3],
+        yaw_deg: 0.0,
+    });
+    changed.poster_changes.push(PosterChange {
+        id: "P1".into(),
+        design: 99,
+        title: Some("NEW".into()),
+    });
+    changed.people.push(Person {
+        at: [7.6, 7.2],
+        facing_deg: 180.0,
+        height_m: 1.75,
+        shirt: "#c0392b".into(),
+        trousers: "#1b2631".into(),
+        skin: "#d7a98a".into(),
+        hair: "#2b1d14".into(),
+    });
+    let with = |devices| {
+        Camera::new(
+            scene(),
+            CameraParams {
+                devices,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (mut alone, mut pair) = (with(1), with(2));
+    // One view opens one device; the second opens with the changes already in force.
+    let first = pair.render(&views[..1], &changed).unwrap();
+    assert_eq!(pair.devices_open(), 1);
+    let both = pair.render(&views, &changed).unwrap();
+    assert_eq!(pair.devices_open(), 2);
+    assert!(first == both[..PER_VIEW], "view 0 alone differs");
+    assert!(
+        both == alone.render(&views, &changed).unwrap(),
+        "two devices differ from one under the day's changes"
+    );
+    // And both devices take the changes back.
+    let c = Conditions::with_light(Light::Night);
+    let plain = pair.render(&views, &c).unwrap();
+    assert!(
+        plain == alone.render(&views, &c).unwrap(),
+        "two devices differ from one without the changes"
+    );
+    for k in 0..3 {
+        let part = k * PER_VIEW..(k + 1) * PER_VIEW;
+        assert!(
+            plain[part.clone()] != both[part],
+            "change {k} shows in no view"
+        );
+    }
+    assert!(pair.last_triangles() == alone.last_triangles());
+}
+
+#[test]
 fn occlusion_culling_changes_no_pixel() {
     let mut off = Camera::new(
         scene(),

@@ -224,6 +224,11 @@ impl Camera {
         self.workers.iter().map(|w| w.triangles).sum()
     }
 
+    /// Devices opened so far (more open as calls bring views for them, up to the setting).
+    pub fn devices_open(&self) -> usize {
+        self.workers.len()
+    }
+
     /// Most views rendered per submit.
     pub fn batch_capacity(&self) -> u32 {
         self.workers[0].renderer.capacity
@@ -272,7 +277,7 @@ impl Camera {
         let cap = self.batch_capacity() as usize;
         let piece = match self.workers.len() {
             1 => cap,
-            n => views.len().div_ceil(2 * n).clamp(MIN_PIECE, cap),
+            n => views.len().div_ceil(2 * n).max(MIN_PIECE).min(cap),
         };
         let sd = self.params.noise.read_noise_dn;
         render_pieces(
