@@ -381,7 +381,9 @@ fn the_same_bytes_whatever_the_devices() {
     let first = pair.render(&views[..1], &changed).unwrap();
     assert_eq!(pair.devices_open(), 1);
     let both = pair.render(&views, &changed).unwrap();
-    assert_eq!(pair.devices_open(), 2);
+    // Side by side only on lavapipe (one device on a GPU or GL).
+    let lavapipe = pair.adapter().contains("Vulkan, CPU");
+    assert_eq!(pair.devices_open(), if lavapipe { 2 } else { 1 });
     assert!(first == both[..PER_VIEW], "view 0 alone differs");
     assert!(
         both == alone.render(&views, &changed).unwrap(),

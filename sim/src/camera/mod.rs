@@ -119,10 +119,7 @@ impl Camera {
         let light = LightField::new(scene, &blocks);
         let tex = TextureSet::new(scene);
         let gpu = gpu::Gpu::open(params.backend)?;
-        let devices = params.devices_for(
-            gpu.info.device_type,
-            wivi_localizer::threads::thread_count(),
-        );
+        let devices = params.devices_for(&gpu.info, wivi_localizer::threads::thread_count());
         let renderer = Self::renderer(gpu, &params, &tex, devices)?;
         let (lo, hi) = scene.bounds();
         let grid = ChunkGrid::new(lo, hi);

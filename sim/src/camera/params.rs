@@ -100,9 +100,10 @@ pub struct CameraParams {
     #[serde(default = "default_true")]
     pub occlusion_culling: bool,
     /// Devices that render the views of one call side by side, each from its own thread,
-    /// when the adapter is the CPU (lavapipe, llvmpipe: each device's vertex work and setup
-    /// run on one thread of its own); 0: the thread count (`--threads`), at most 8. A GPU
-    /// always renders with one. The bytes do not depend on it.
+    /// when the adapter is Vulkan on the CPU (lavapipe: each device runs its vertex work
+    /// and setup on one thread of its own); 0: the thread count (`--threads`), at most 8.
+    /// A GPU and the GL backend (whose llvmpipe devices share one rasterizer) always render
+    /// with one. The bytes do not depend on it.
     #[serde(default)]
     pub devices: u32,
 }
@@ -211,9 +212,10 @@ impl CameraParams {
         Ok(())
     }
 
-    /// Devices that render side by side on an adapter of `kind`, with `threads` threads.
-    pub fn devices_for(&self, kind: wgpu::DeviceType, threads: usize) -> usize {
-        if kind != wgpu::DeviceType::Cpu {
+    /// Devices that render side by side on `adapter`, with `threads` threads.
+    pub fn devices_for(&self, adapter: &wgpu::AdapterInfo, threads: usize) -> usize {
+        if adapter.device_type != wgpu::DeviceType::Cpu || adapter.backend != wgpu::Backend::Vulkan
+        {
             return 1;
         }
         match self.devices {

@@ -1,8 +1,8 @@
-//! Devices side by side: on a CPU adapter each wgpu device (one lavapipe / llvmpipe context)
-//! runs its vertex work, setup and binning on one thread of its own and waits for its
-//! rasterizer threads in between, so one device keeps only about 1.1 cores busy. Several
-//! devices, each fed from its own thread with pieces of one call's views, keep them all
-//! busy. Each view is drawn alone in its pass on whichever device, so the bytes are the same.
+//! Devices side by side: on lavapipe (Vulkan on the CPU) each wgpu device runs its vertex
+//! work, setup and binning on one thread of its own and waits for its rasterizer threads in
+//! between, so one device keeps only about 1.1 cores busy. Several devices, each fed from
+//! its own thread with pieces of one call's views, keep them all busy. Each view is drawn
+//! alone in its pass on whichever device, so the bytes are the same.
 
 use super::mesh::{Mesh, Pass};
 use super::renderer::{DrawList, GpuMesh, Renderer, ViewSetup};

@@ -102,8 +102,8 @@ pub struct CameraArgs {
     /// away (the same pixels, slower).
     #[arg(long)]
     pub no_culling: bool,
-    /// Devices rendering side by side on a CPU adapter (lavapipe, llvmpipe), each from its
-    /// own thread; 0: the thread count (--threads), at most 8. The same pixels.
+    /// Devices rendering side by side on lavapipe (Vulkan on the CPU), each from its own
+    /// thread; 0: the thread count (--threads), at most 8. The same pixels.
     #[arg(long, default_value_t = 0)]
     pub devices: u32,
 }
