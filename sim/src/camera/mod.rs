@@ -180,12 +180,21 @@ impl Camera {
     }
 
     /// Opens the devices wanted for `views` views not opened yet, uploading what the
-    /// current conditions show.
-    fn open_workers(&mut self, views: usize) -> Result<(), CameraError> {
+    /// current conditions show. A device that fails to open, or opens on another adapter,
+    /// leaves the camera with those it has (they give the same bytes, only slower).
+    fn open_workers(&mut self, views: usize) {
         let wanted = self.devices.min(views.div_ceil(MIN_PIECE)).max(1);
         while self.workers.len() < wanted {
-            let gpu = gpu::Gpu::open(self.params.backend)?;
-            let renderer = Self::renderer(gpu, &self.params, &self.tex, self.devices)?;
+            // Only the first device's adapter gives the first device's bytes.
+            let first = &self.workers[0].renderer.gpu.info;
+            let opened = gpu::Gpu::open(self.params.backend)
+                .ok()
+                .filter(|gpu| gpu.info == *first)
+                .map(|gpu| Self::renderer(gpu, &self.params, &self.tex, self.devices));
+            let Some(Ok(renderer)) = opened else {
+                self.devices = self.workers.len();
+                return;
+            };
             for (i, p) in self.scene.posters.iter().enumerate() {
                 if let Some(change) = effective_change(&self.state.1, &p.id) {
                     renderer.write_layer(self.tex.posters[i], &poster_texels(p, Some(&change)));
@@ -194,7 +203,6 @@ impl Camera {
             let w = Worker::new(renderer, &self.meshes, &self.movable, &self.people);
             self.workers.push(w);
         }
-        Ok(())
     }
 
     /// The settings the camera was built with.
@@ -268,7 +276,7 @@ impl Camera {
         let per_view = size * size * 3;
         let mut out = vec![0u8; views.len() * per_view];
         let (setups, mut rngs): (Vec<ViewSetup>, Vec<ChaCha8Rng>) = setups.into_iter().unzip();
-        self.open_workers(views.len())?;
+        self.open_workers(views.len());
         // Pieces small enough that the devices share the call evenly (two each, taken as
         // they finish), at most one submit's worth.
         let cap = self.batch_capacity() as usize;

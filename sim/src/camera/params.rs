@@ -102,8 +102,8 @@ pub struct CameraParams {
     /// Devices that render the views of one call side by side, each from its own thread,
     /// when the adapter is Vulkan on the CPU (lavapipe: each device runs its vertex work
     /// and setup on one thread of its own); 0: the thread count (`--threads`), at most 8.
-    /// A GPU and the GL backend (whose llvmpipe devices share one rasterizer) always render
-    /// with one. The bytes do not depend on it.
+    /// A GPU and the GL backend (where a second llvmpipe device was measured to cost more
+    /// CPU for no speed) always render with one. The bytes do not depend on it.
     #[serde(default)]
     pub devices: u32,
 }
