@@ -240,8 +240,9 @@ impl Camera {
     }
 
     /// Renders `views` under `conditions`: `size_px × size_px × 3` bytes per view, RGB8
-    /// (sRGB), row-major from the top-left, view after view. Same scene, poses, conditions
-    /// and settings give the same bytes on the same backend.
+    /// (sRGB), row-major from the top-left, view after view, on lavapipe by several devices
+    /// side by side (`CameraParams::devices`). Same scene, poses, conditions and settings
+    /// give the same bytes on the same backend, whatever the devices and threads.
     pub fn render(
         &mut self,
         views: &[View],
