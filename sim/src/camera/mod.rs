@@ -183,7 +183,7 @@ impl Camera {
     /// current conditions show. A device that fails to open, or opens on another adapter,
     /// leaves the camera with those it has (they give the same bytes, only slower).
     fn open_workers(&mut self, views: usize) {
-        let wanted = self.devices.min(views.div_ceil(MIN_PIECE)).max(1);
+        let wanted = self.devices.min(views.div_ceil(PIECE_VIEWS)).max(1);
         while self.workers.len() < wanted {
             // Only the first device's adapter gives the first device's bytes.
             let first = &self.workers[0].renderer.gpu.info;
@@ -278,12 +278,11 @@ impl Camera {
         let mut out = vec![0u8; views.len() * per_view];
         let (setups, mut rngs): (Vec<ViewSetup>, Vec<ChaCha8Rng>) = setups.into_iter().unzip();
         self.open_workers(views.len());
-        // Pieces small enough that the devices share the call evenly (two each, taken as
-        // they finish), at most one submit's worth.
+        // Small pieces, taken by the devices as they finish: they share the call evenly.
         let cap = self.batch_capacity() as usize;
         let piece = match self.workers.len() {
             1 => cap,
-            n => views.len().div_ceil(2 * n).max(MIN_PIECE).min(cap),
+            _ => PIECE_VIEWS.min(cap),
         };
         let sd = self.params.noise.read_noise_dn;
         render_pieces(
@@ -403,9 +402,10 @@ impl Camera {
     }
 }
 
-/// Fewest views a device gets from one call when several render side by side: below that,
-/// a second device's thread and submit cost more than they save.
-const MIN_PIECE: usize = 8;
+/// Views per submit when several devices render side by side: 16 rendered faster than 64
+/// or 32 (`wivi bench render`, BENCHMARKS.md, camera round 3), and a call of fewer views
+/// keeps to one device.
+const PIECE_VIEWS: usize = 16;
 
 /// The change in force for poster `id`: the last of `changes` naming it.
 fn effective_change(changes: &[PosterChange], id: &str) -> Option<PosterChange> {
