@@ -547,6 +547,16 @@ fn bad_conditions_and_poses_are_clear_errors() {
         e.to_string(),
         "camera setting supersample must be 1, 2, 3 or 4, is 9"
     );
+    let e = CameraParams {
+        devices: 9,
+        ..Default::default()
+    }
+    .validate()
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "camera setting devices must lie in 0–8, is 9"
+    );
 }
 
 #[test]
