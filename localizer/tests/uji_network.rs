@@ -36,8 +36,9 @@ fn scans_per_query_override() -> Option<usize> {
         .and_then(|v| v.parse().ok())
 }
 
-/// The training settings of this evaluation, `WIVI_UJI_MAX_APS` and `WIVI_UJI_SIDE`
-/// overriding the AP count and input side for experiments.
+/// The training settings of this evaluation; for experiments `WIVI_UJI_MAX_APS` and
+/// `WIVI_UJI_SIDE` override the AP count and input side, `WIVI_UJI_STANDARDIZE=per-query` the
+/// standardization (default: survey statistics), `WIVI_UJI_M` the scans per query.
 fn settings() -> TrainSettings {
     let mut s = TrainSettings {
         wifi_only: true,
@@ -46,7 +47,10 @@ fn settings() -> TrainSettings {
         max_aps: 58,
         ..TrainSettings::default()
     };
-    s.features.standardize = Standardize::Survey;
+    s.features.standardize = match std::env::var("WIVI_UJI_STANDARDIZE").as_deref() {
+        Ok("per-query") => Standardize::PerQuery,
+        _ => Standardize::Survey,
+    };
     if let Some(n) = std::env::var("WIVI_UJI_MAX_APS")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -109,6 +113,7 @@ fn the_wifi_network_on_uji_months_01_and_04() {
         .iter()
         .map(|n| parse(n).unwrap())
         .collect();
+    let mut wifi_rmse_m = Vec::new();
     for month in [1, 4] {
         let queries = uji::import(&root, &opts(month, Split::Test)).unwrap();
         let predictor = model
@@ -129,9 +134,14 @@ fn the_wifi_network_on_uji_months_01_and_04() {
             "month {month:02} (k-NN with not-detected at -105 dBm):\n{}",
             format_table(&e)
         );
-        let wifi = &e.methods[0].summary;
-        // Far better than a guess: the reference points span 8.8 m × 12.5 m, and a constant
-        // guess at their centroid has an RMSE of 5.3 m on month 04's test points.
-        assert!(wifi.rmse_m.is_finite() && wifi.rmse_m < 4.0, "{wifi:?}");
+        wifi_rmse_m.push(e.methods[0].summary.rmse_m);
+    }
+    // With the default settings, far better than a guess: the reference points span
+    // 8.8 m × 12.5 m, and a constant guess at their centroid has an RMSE of 5.3 m on month
+    // 04's test points. (Per-query standardization does worse: BENCHMARKS.md.)
+    if s.features.standardize == Standardize::Survey {
+        for rmse in wifi_rmse_m {
+            assert!(rmse.is_finite() && rmse < 4.0, "wifi RMSE {rmse} m");
+        }
     }
 }
