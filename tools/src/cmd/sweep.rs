@@ -19,7 +19,9 @@ pub struct SweepArgs {
     /// The CI-sized experiment, scenarios/quick.toml.
     #[arg(long, conflicts_with = "scenario")]
     pub quick: bool,
-    /// Shares of the physical APs reconfigured, comma-separated, each in [0, 1].
+    /// Shares of the physical APs reconfigured at random on the main test day, in place of
+    /// its own AP changes (its light, people, furniture and posters stay), comma-separated,
+    /// each in [0, 1].
     #[arg(long, value_delimiter = ',', default_value = "0,0.25,0.5,0.75,1")]
     pub ap_change: Vec<f32>,
     /// Seeds per share (the error bars).
