@@ -15,7 +15,8 @@ pub enum BenchCmd {
         /// The scene file (TOML).
         #[arg(long, default_value = "scenes/teaching-building.toml")]
         scene: PathBuf,
-        /// Worker threads.
+        /// Worker threads (this benchmark's own setting; the global --threads does not
+        /// apply).
         #[arg(long, default_value_t = 2)]
         threads: usize,
         /// Least time to measure for, in seconds.

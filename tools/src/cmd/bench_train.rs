@@ -31,7 +31,8 @@ pub struct TrainArgs {
     /// Photos per query S (f_v takes 3·S channels).
     #[arg(long, default_value_t = 4)]
     pub photos: usize,
-    /// Threads for training and batched inference (the fast kernels and candle's matmul).
+    /// Threads for training and batched inference (the fast kernels and candle's matmul);
+    /// this benchmark's own setting, the global --threads does not apply.
     #[arg(long, default_value_t = 2)]
     pub threads: usize,
     /// Least time spent measuring each figure, in seconds.

@@ -86,8 +86,8 @@ pub struct TrainArgs {
     /// How S and its spectrum are made square.
     #[arg(long, value_enum, default_value_t = PaddingArg::ZeroRows)]
     pub padding: PaddingArg,
-    /// CPU threads for the convolutions and input making [default: every core]; the model
-    /// is the same whatever the count.
+    /// CPU threads for the convolutions and input making [default: the global --threads,
+    /// else RAYON_NUM_THREADS, else every core]; the model is the same whatever the count.
     #[arg(long)]
     pub threads: Option<usize>,
 }
