@@ -1,7 +1,9 @@
 //! The `wivi radio` commands as a user runs them: the built binary, its exit status, its
 //! output.
 
-use std::process::Command;
+mod cli;
+
+use cli::{one_line_error, succeed, wivi};
 
 /// Two 10 m × 10 m rooms side by side, a concrete wall between them, one AP in the west room,
 /// two survey points.
@@ -22,42 +24,28 @@ bssids = [{ bssid = "00:00:00:00:01:01", band = "2.4GHz" }, { bssid = "00:00:00:
 points = [[3, 3], [15, 6]]
 "##;
 
-fn wivi() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_wivi"))
-}
-
 #[test]
 fn map_writes_a_png_and_stats_print_the_figures() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("two-rooms.toml");
     std::fs::write(&scene, SCENE).unwrap();
     let png = dir.path().join("rssi.png");
-    let out = wivi()
-        .args(["radio", "map", "--ap", "1", "--scene"])
-        .arg(&scene)
-        .arg("--out")
-        .arg(&png)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeed(
+        wivi()
+            .args(["radio", "map", "--ap", "1", "--scene"])
+            .arg(&scene)
+            .arg("--out")
+            .arg(&png),
     );
     let img = image::open(&png).unwrap();
     assert!(img.width() > 400 && img.height() > 200);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("mean RSSI of logical AP 1"), "{stdout}");
 
-    let out = wivi()
-        .args(["radio", "stats", "--scans", "20", "--scene"])
-        .arg(&scene)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeed(
+        wivi()
+            .args(["radio", "stats", "--scans", "20", "--scene"])
+            .arg(&scene),
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -79,13 +67,10 @@ fn a_bad_ap_index_is_one_sentence_and_a_failure() {
         .arg(dir.path().join("x.png"))
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let line = one_line_error(&out);
     assert!(
-        stderr.contains("two-rooms.toml")
-            && stderr.contains("--ap must be a logical AP index from 0 to 1, is 7"),
-        "{stderr}"
+        line.contains("two-rooms.toml")
+            && line.contains("--ap must be a logical AP index from 0 to 1, is 7"),
+        "{line}"
     );
-    assert!(!stderr.contains("panicked"));
 }

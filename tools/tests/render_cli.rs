@@ -2,17 +2,13 @@
 //! sheet, and one clear line (no panic) when the adapter, the point or the conditions file
 //! is wrong.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod cli;
 
-fn wivi() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_wivi"));
-    c.env("XDG_RUNTIME_DIR", std::env::temp_dir());
-    c
-}
+use cli::{one_line_error, repo, succeed, wivi};
+use std::path::{Path, PathBuf};
 
 fn floor() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/tests/fixtures/camera-floor.toml")
+    repo().join("sim/tests/fixtures/camera-floor.toml")
 }
 
 fn png_size(path: &Path) -> (u32, u32) {
@@ -20,30 +16,16 @@ fn png_size(path: &Path) -> (u32, u32) {
     (img.width(), img.height())
 }
 
-fn one_line_error(out: &Output) -> String {
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    let lines: Vec<&str> = stderr.lines().filter(|l| l.starts_with("wivi: ")).collect();
-    assert_eq!(lines.len(), 1, "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    lines[0].to_string()
-}
-
 #[test]
 fn a_view_from_a_point_and_from_a_position_are_58_pixel_pngs() {
     let dir = tempfile::tempdir().unwrap();
     let a = dir.path().join("a.png");
-    let out = wivi()
-        .args(["render", "--scene"])
-        .arg(floor())
-        .args(["--point", "3", "--yaw", "90", "--light", "night", "--out"])
-        .arg(&a)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        wivi()
+            .args(["render", "--scene"])
+            .arg(floor())
+            .args(["--point", "3", "--yaw", "90", "--light", "night", "--out"])
+            .arg(&a),
     );
     assert_eq!(png_size(&a), (58, 58));
     let b = dir.path().join("b.png");
@@ -53,19 +35,14 @@ fn a_view_from_a_point_and_from_a_position_are_58_pixel_pngs() {
         "light = \"off\"\n[[people]]\nat = [8.0, 7.2]\n",
     )
     .unwrap();
-    let out = wivi()
-        .args(["render", "--scene"])
-        .arg(floor())
-        .args(["--x", "6", "--y", "7.2", "--yaw", "-10", "--conditions"])
-        .arg(&conditions)
-        .arg("--out")
-        .arg(&b)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        wivi()
+            .args(["render", "--scene"])
+            .arg(floor())
+            .args(["--x", "6", "--y", "7.2", "--yaw", "-10", "--conditions"])
+            .arg(&conditions)
+            .arg("--out")
+            .arg(&b),
     );
     assert_eq!(png_size(&b), (58, 58));
     assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
@@ -75,17 +52,12 @@ fn a_view_from_a_point_and_from_a_position_are_58_pixel_pngs() {
 fn a_contact_sheet_is_a_grid_of_upscaled_views() {
     let dir = tempfile::tempdir().unwrap();
     let sheet = dir.path().join("sheet.png");
-    let out = wivi()
-        .args(["render", "--scene"])
-        .arg(floor())
-        .args(["--contact-sheet", "--points", "2", "--scale", "3", "--out"])
-        .arg(&sheet)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        wivi()
+            .args(["render", "--scene"])
+            .arg(floor())
+            .args(["--contact-sheet", "--points", "2", "--scale", "3", "--out"])
+            .arg(&sheet),
     );
     let (w, h) = png_size(&sheet);
     // 8 tiles of 174 px (+4 px gaps) a row, each with a 16 px caption: 2 points × 4
@@ -166,27 +138,22 @@ fn a_bad_point_or_conditions_file_gets_one_clear_sentence() {
 
 #[test]
 fn the_render_benchmark_prints_its_figures() {
-    let out = wivi()
-        .args([
-            "bench",
-            "render",
-            "--views",
-            "8",
-            "--batch",
-            "4",
-            "--singles",
-            "2",
-            "--scene",
-        ])
-        .arg(floor())
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeed(
+        wivi()
+            .args([
+                "bench",
+                "render",
+                "--views",
+                "8",
+                "--batch",
+                "4",
+                "--singles",
+                "2",
+                "--scene",
+            ])
+            .arg(floor()),
     );
+    let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("adapter: "), "{stdout}");
     assert!(
         stdout.contains("batched: 8 views of 58×58 (supersampled 2×)"),

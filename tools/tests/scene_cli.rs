@@ -1,16 +1,10 @@
 //! The `wivi scene` commands as a user runs them: the built binary, its exit status, its
 //! output.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod cli;
 
-fn wivi() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_wivi"))
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use cli::{one_line_error, repo, succeed, wivi};
+use std::path::PathBuf;
 
 fn bad_fixtures() -> Vec<PathBuf> {
     let dir = repo().join("sim/tests/fixtures/scenes");
@@ -36,13 +30,12 @@ fn every_bad_scene_fails_with_one_line_naming_the_file_and_no_panic() {
                 cmd.arg("--out").arg(out_dir.path().join("map.png"));
             }
             let out = cmd.output().unwrap();
-            let stderr = String::from_utf8_lossy(&out.stderr);
             let name = f.display().to_string();
-            assert!(!out.status.success(), "{sub} {name} succeeded");
-            assert_eq!(out.status.code(), Some(1), "{sub} {name}: {stderr}");
-            assert_eq!(stderr.lines().count(), 1, "{sub} {name}: {stderr}");
-            assert!(stderr.starts_with(&format!("wivi: {name}: ")), "{stderr}");
-            assert!(!stderr.contains("panicked"), "{stderr}");
+            let line = one_line_error(&out);
+            assert!(
+                line.starts_with(&format!("wivi: {name}: ")),
+                "{sub}: {line}"
+            );
             assert!(out.stdout.is_empty());
         }
     }
@@ -55,12 +48,7 @@ fn every_bad_scene_fails_with_one_line_naming_the_file_and_no_panic() {
 #[test]
 fn the_teaching_building_check_reports_its_rooms_aps_and_survey_points() {
     let file = repo().join("scenes/teaching-building.toml");
-    let out = wivi().args(["scene", "check"]).arg(&file).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeed(wivi().args(["scene", "check"]).arg(&file));
     let text = String::from_utf8(out.stdout).unwrap();
     let number_before = |what: &str| -> usize {
         let at = text
@@ -97,17 +85,12 @@ fn the_map_of_the_teaching_building_shows_walls_aps_and_survey_points_where_they
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("map.png");
     let file = repo().join("scenes/teaching-building.toml");
-    let out = wivi()
-        .args(["scene", "map"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&png)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        wivi()
+            .args(["scene", "map"])
+            .arg(&file)
+            .arg("--out")
+            .arg(&png),
     );
     let img = image::open(&png).unwrap().to_rgb8();
     // Default scale 24 px/m, 62 m × 32 m of plan with the pad, plus axes and the legend.
@@ -146,10 +129,8 @@ fn a_bad_map_scale_is_refused_in_one_sentence() {
         .args(["--out", "/nonexistent-dir/map.png", "--px-per-m", "nan"])
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert_eq!(
-        stderr.trim(),
+        one_line_error(&out),
         "wivi: --px-per-m must be between 2 and 200, is NaN"
     );
 }

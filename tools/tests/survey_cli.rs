@@ -3,18 +3,12 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-fn wivi() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_wivi"));
-    c.env("XDG_RUNTIME_DIR", std::env::temp_dir());
-    c
-}
+mod cli;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+use cli::{one_line_error, repo, succeed, wivi};
 
 /// The quick scenario made smaller still (7 points, 40 scans and 8 photos each), written into
 /// `dir` with its scene path made absolute.
@@ -76,17 +70,12 @@ fn a_killed_survey_resumes_to_the_same_bytes_as_an_uninterrupted_one() {
     let whole = tmp.path().join("whole");
     let cut = tmp.path().join("cut");
 
-    let out = wivi()
-        .args(["survey", "--quiet", "--scenario"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&whole)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        wivi()
+            .args(["survey", "--quiet", "--scenario"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(&whole),
     );
     let reference = files(&whole);
     let records = reference.keys().filter(|k| k.starts_with("rssi/")).count();
@@ -127,17 +116,12 @@ fn a_killed_survey_resumes_to_the_same_bytes_as_an_uninterrupted_one() {
         .unwrap();
     assert!(!check.status.success());
 
-    let out = wivi()
-        .args(["survey", "--quiet", "--scenario"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&cut)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let out = succeed(
+        wivi()
+            .args(["survey", "--quiet", "--scenario"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(&cut),
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("resumed from an earlier run"), "{stdout}");
@@ -171,17 +155,12 @@ fn collect_writes_queries_on_the_survey_cells_and_check_summarizes_it() {
     let tmp = tempfile::tempdir().unwrap();
     let scenario = small_scenario(tmp.path());
     let q = tmp.path().join("day90");
-    let out = wivi()
-        .args(["collect", "--quiet", "--day", "day90", "--scenario"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&q)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeed(
+        wivi()
+            .args(["collect", "--quiet", "--day", "day90", "--scenario"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(&q),
     );
     let check = wivi().args(["dataset", "check"]).arg(&q).output().unwrap();
     let text = String::from_utf8_lossy(&check.stdout);
@@ -208,12 +187,10 @@ fn bad_scenarios_and_days_get_one_line_naming_the_file() {
         .arg(tmp.path().join("x"))
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1));
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let line = one_line_error(&out);
     assert!(
-        stderr.contains("small.toml: days: has no day \"day7\" (days: day0, day90)"),
-        "{stderr}"
+        line.contains("small.toml: days: has no day \"day7\" (days: day0, day90)"),
+        "{line}"
     );
     let bad = tmp.path().join("bad.toml");
     std::fs::write(&bad, "name = \"x\"\nscene = \"none.toml\"\n").unwrap();
@@ -224,12 +201,9 @@ fn bad_scenarios_and_days_get_one_line_naming_the_file() {
         .arg(tmp.path().join("y"))
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1));
-    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let line = one_line_error(&out);
     assert!(
-        stderr.contains("bad.toml: line 1: missing field `days`"),
-        "{stderr}"
+        line.contains("bad.toml: line 1: missing field `days`"),
+        "{line}"
     );
-    assert!(!stderr.contains("panicked"));
 }
