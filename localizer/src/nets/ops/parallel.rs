@@ -42,3 +42,15 @@ where
         worker();
     });
 }
+
+/// The element-wise sum of the `len`-long chunks of `partial`, added in chunk order (batch
+/// order: the same bytes whatever thread computed which chunk).
+pub fn sum_chunks(partial: &[f32], len: usize) -> Vec<f32> {
+    let mut out = vec![0f32; len];
+    for part in partial.chunks_exact(len) {
+        for (s, &v) in out.iter_mut().zip(part) {
+            *s += v;
+        }
+    }
+    out
+}

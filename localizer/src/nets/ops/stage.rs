@@ -7,7 +7,7 @@
 //! and no full-size intermediate gradients in candle's backprop.
 
 use super::conv_kernels::{grad_stride, weight_grad, Grid, Packed, K};
-use super::parallel::for_each_chunk;
+use super::parallel::{for_each_chunk, sum_chunks};
 use super::{dims4, f32_data, Exec};
 use candle_core::{CpuStorage, CustomOp2, CustomOp3, Layout, Result, Shape, Tensor};
 use std::sync::{Arc, Mutex};
@@ -279,13 +279,7 @@ impl CustomOp2 for StageKernelGrad {
                 }
             },
         );
-        let mut out = vec![0f32; per];
-        for part in partial.chunks_exact(per) {
-            for (s, &v) in out.iter_mut().zip(part) {
-                *s += v;
-            }
-        }
-        Ok((CpuStorage::F32(out), Shape::from(per)))
+        Ok((CpuStorage::F32(sum_chunks(&partial, per)), Shape::from(per)))
     }
 }
 
