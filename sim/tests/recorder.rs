@@ -1,41 +1,19 @@
 //! The recorder's datasets: what a survey and a test day hold, read back through the
 //! localizer's reader; and which people a photo can show.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{repo, small_scenario};
+use std::path::Path;
 use wivi_localizer::dataset::{Dataset, DatasetKind};
 use wivi_sim::agent::wrap_angle;
 use wivi_sim::scenario::Scenario;
 use wivi_sim::survey::{nearest_cell, record_survey, record_test, Visibility, SCENARIO_COPY};
 use wivi_sim::World;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
 /// quick.toml with 7 points, 40 scans and 8 photos each.
 fn small(dir: &Path) -> Scenario {
-    let text = std::fs::read_to_string(repo().join("scenarios/quick.toml"))
-        .unwrap()
-        .replace("every = 3", "every = 6")
-        .replace("scans_per_point = 200", "scans_per_point = 40")
-        .replace("photos_per_point = 100", "photos_per_point = 8");
-    assert!(
-        text.contains("scans_per_point = 40") && text.contains("photos_per_point = 8"),
-        "quick.toml changed: the small survey edit no longer applies"
-    );
-    let path = dir.join("small.toml");
-    let text = text.replace(
-        "scene = \"../scenes/teaching-building.toml\"",
-        &format!(
-            "scene = {:?}",
-            repo()
-                .join("scenes/teaching-building.toml")
-                .display()
-                .to_string()
-        ),
-    );
-    std::fs::write(&path, &text).unwrap();
-    Scenario::load(&path).unwrap()
+    Scenario::load(&small_scenario(dir)).unwrap()
 }
 
 #[test]

@@ -2,35 +2,16 @@
 //! again ends with the same bytes as one never interrupted; bad scenarios get one line.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 mod cli;
+#[path = "../../sim/tests/common/mod.rs"]
+mod survey_common;
 
-use cli::{one_line_error, repo, succeed, wivi};
-
-/// The quick scenario made smaller still (7 points, 40 scans and 8 photos each), written into
-/// `dir` with its scene path made absolute.
-fn small_scenario(dir: &Path) -> PathBuf {
-    let text = std::fs::read_to_string(repo().join("scenarios/quick.toml")).unwrap();
-    let scene = repo().join("scenes/teaching-building.toml");
-    let text = text
-        .replace(
-            "scene = \"../scenes/teaching-building.toml\"",
-            &format!("scene = {:?}", scene.display().to_string()),
-        )
-        .replace("every = 3", "every = 6")
-        .replace("scans_per_point = 200", "scans_per_point = 40")
-        .replace("photos_per_point = 100", "photos_per_point = 8");
-    assert!(
-        text.contains("scans_per_point = 40") && text.contains("photos_per_point = 8"),
-        "quick.toml changed: the small survey edit no longer applies"
-    );
-    let path = dir.join("small.toml");
-    std::fs::write(&path, text).unwrap();
-    path
-}
+use cli::{one_line_error, succeed, wivi};
+use survey_common::small_scenario;
 
 /// Every file under `dir`, relative path → bytes.
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
