@@ -115,6 +115,30 @@ fn a_saved_model_loads_and_predicts_the_same_probabilities() {
     }
 }
 
+#[test]
+fn a_model_from_before_the_photo_order_setting_orders_photos_from_east() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("model");
+    let mut model = saved(&dir);
+    assert_eq!(model.config.training.photo_order_from_deg, -45.0);
+    let path = dir.join("model.json");
+    let json = fs::read_to_string(&path).unwrap();
+    let line = "\"photo_order_from_deg\": -45.0,";
+    assert!(json.contains(line), "{json}");
+    fs::write(&path, json.replace(line, "")).unwrap();
+    let old = Model::load(&dir).unwrap();
+    assert_eq!(old.config.training.photo_order_from_deg, 0.0);
+    model.config.training.photo_order_from_deg = 0.0;
+    let q = common::dataset(&query());
+    let p = |m: &Model| {
+        m.bind(&q.manifest, Path::new("q"))
+            .unwrap()
+            .predict_all(&q.records)
+            .unwrap()
+    };
+    assert_eq!(p(&old), p(&model));
+}
+
 fn load_err(dir: &Path) -> String {
     Model::load(dir).unwrap_err().to_string()
 }

@@ -416,6 +416,26 @@ fn pairs_come_from_one_point_and_validation_shares_no_scan_or_photo_with_trainin
         assert!(rows(s).all(|r| !train_rows.contains(&r)));
         assert!(photos(s).iter().all(|p| !train_photos.contains(p)));
     }
+    // The held-out photo groups are spread around each ring, not a block of headings: in
+    // every record the trained groups (by their first photo, 5 groups per 90°) leave no gap
+    // wider than 2 groups around the ring, so every heading sector is trained.
+    let trained_groups: HashSet<usize> = a.train.iter().map(|s| s.photos.unwrap()).collect();
+    for r in 0..data.records.len() {
+        let mut starts: Vec<usize> = trained_groups
+            .iter()
+            .map(|&g| &a.photo_groups[g])
+            .filter(|g| g.record == r)
+            .map(|g| *g.photos.iter().min().unwrap())
+            .collect();
+        starts.sort_unstable();
+        let widest = starts
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .chain([starts[0] + 5 - starts[starts.len() - 1]])
+            .max()
+            .unwrap();
+        assert!(widest <= 2, "record {r}: trained groups {starts:?}");
+    }
     // Distinct pairs, and the same draw from the same seed.
     let pairs: HashSet<_> = a.train.iter().map(|s| (s.scans, s.photos)).collect();
     assert_eq!(pairs.len(), a.train.len());
@@ -516,6 +536,10 @@ fn settings_out_of_range_are_refused_before_training_naming_the_field() {
         ),
         (|s| s.photo_augment.noise = f64::INFINITY, "training.noise"),
         (|s| s.val_fraction = 1.0, "training.val_fraction"),
+        (
+            |s| s.photo_order_from_deg = f64::NAN,
+            "training.photo_order_from_deg",
+        ),
     ] {
         let mut s = quick(true);
         edit(&mut s);

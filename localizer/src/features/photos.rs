@@ -36,14 +36,19 @@ pub fn ring_group(count: usize, per_query: usize, group: usize) -> Option<Vec<us
     (group < stride).then(|| (0..per_query).map(|i| group + i * stride).collect())
 }
 
-/// Sorts photo `indices` by camera heading in [0, 2π) (`yaw_rad[i]` of photo i): the photos of
-/// a group always enter the network in the same angular order, whichever photo was taken
-/// first (a survey ring and a query start at different headings). Stable for equal headings.
-pub fn canonical_order(indices: &mut [usize], yaw_rad: &[f64]) {
+/// Sorts photo `indices` by camera heading counter-clockwise from `from_rad` (`yaw_rad[i]` of
+/// photo i, taken in [from, from + 2π)): the photos of a group always enter the network in
+/// the same angular order, whichever photo was taken first (a survey ring and a query start
+/// at different headings). Stable for equal headings.
+///
+/// The order has a seam: a group whose first heading is just past `from` and one just
+/// before it hold nearly the same views, one slot apart. Training settings put it where the
+/// robot seldom faces ([`crate::train::TrainSettings::photo_order_from_deg`]).
+pub fn canonical_order(indices: &mut [usize], yaw_rad: &[f64], from_rad: f64) {
     let key = |i: usize| {
         yaw_rad
             .get(i)
-            .map_or(0.0, |y| y.rem_euclid(std::f64::consts::TAU))
+            .map_or(0.0, |y| (y - from_rad).rem_euclid(std::f64::consts::TAU))
     };
     indices.sort_by(|&a, &b| key(a).total_cmp(&key(b)));
 }
@@ -69,11 +74,28 @@ mod tests {
             .map(|d| d.to_radians())
             .collect();
         let mut idx = vec![0, 1, 2, 3];
-        canonical_order(&mut idx, &yaw);
+        canonical_order(&mut idx, &yaw, 0.0);
         assert_eq!(idx, vec![2, 3, 0, 1]);
+        // From −45°: 290° (−70°) is before the seam, so it comes last.
+        let mut idx = vec![0, 1, 2, 3];
+        canonical_order(&mut idx, &yaw, (-45f64).to_radians());
+        assert_eq!(idx, vec![2, 3, 0, 1]);
+        let mut idx = vec![0, 1, 2, 3];
+        canonical_order(&mut idx, &yaw, (-80f64).to_radians());
+        assert_eq!(idx, vec![1, 2, 3, 0]);
+        // Headings of 89.5° and 0.5° + 90° steps: from 0° one slot apart, from −45° aligned.
+        let ring =
+            |o: f64| -> Vec<f64> { (0..4).map(|k| (o + 90.0 * k as f64).to_radians()).collect() };
+        let first = |o: f64, from: f64| {
+            let mut idx = vec![0, 1, 2, 3];
+            canonical_order(&mut idx, &ring(o), from.to_radians());
+            ring(o)[idx[0]].to_degrees().rem_euclid(360.0).round()
+        };
+        assert_eq!((first(89.5, 0.0), first(0.5, 0.0)), (90.0, 1.0));
+        assert_eq!((first(89.5, -45.0), first(0.5, -45.0)), (360.0, 1.0));
         // Negative headings wrap: −90° is 270°.
         let mut idx = vec![0, 1];
-        canonical_order(&mut idx, &[-std::f64::consts::FRAC_PI_2, 0.1]);
+        canonical_order(&mut idx, &[-std::f64::consts::FRAC_PI_2, 0.1], 0.0);
         assert_eq!(idx, vec![1, 0]);
     }
 

@@ -203,7 +203,11 @@ impl<'m> Predictor<'m> {
                     ),
                 )
             })?;
-            canonical_order(&mut idx, &r.photo_yaw_rad);
+            canonical_order(
+                &mut idx,
+                &r.photo_yaw_rad,
+                c.training.photo_order_from_deg.to_radians(),
+            );
             photo.resize(3 * s * side2, 0.0);
             input.photos(p, &idx, photo);
         }

@@ -4,9 +4,11 @@
 //! training sample. A WiFi-only model's samples are the WiFi groups.
 //!
 //! A point is a cell: the groups of all records of a cell are pooled (a group never spans two
-//! records). Per cell the last WiFi groups (in time) and the last photo groups (in angle) are
+//! records). Per cell the last WiFi groups (in time) and a spread share of the photo groups are
 //! held out for validation, so that validation samples share no scan and no photo with
 //! training ones; pairs are formed within training groups and within validation groups.
+//! The held-out photo groups are spread around the ring (every fifth heading step for 20 %),
+//! not a block of headings, so that the trained model has seen every heading sector.
 
 use super::TrainSettings;
 use crate::dataset::{Dataset, DatasetError};
@@ -65,6 +67,19 @@ pub fn held_out(n: usize, fraction: f64) -> usize {
         return 0;
     }
     ((n as f64 * fraction).round() as usize).clamp(1, n - 1)
+}
+
+/// Groups `first .. first + n` split into training and `held` held-out groups, the held-out
+/// ones spread evenly (the middle of each of `held` equal runs). For photo groups, which are
+/// in angle order: a held-out block of headings would leave every query facing into it
+/// (a robot driving along a corridor faces within a few degrees of the ring's start, on
+/// either side) that far from any training heading, in the model trained for use too.
+pub fn split_spread(first: usize, n: usize, held: usize) -> (Vec<usize>, Vec<usize>) {
+    let val: Vec<usize> = (0..held)
+        .map(|k| first + (2 * k + 1) * n / (2 * held))
+        .collect();
+    let train = (first..first + n).filter(|g| !val.contains(g)).collect();
+    (train, val)
 }
 
 /// `count` of the `total` pairs (or groups) drawn without replacement, in index order.
@@ -132,7 +147,11 @@ pub fn associate(
                 let count = r.photos.as_ref().map_or(0, |p| p.count);
                 let mut g = 0;
                 while let Some(mut photos) = ring_group(count, s, g) {
-                    canonical_order(&mut photos, &r.photo_yaw_rad);
+                    canonical_order(
+                        &mut photos,
+                        &r.photo_yaw_rad,
+                        settings.photo_order_from_deg.to_radians(),
+                    );
                     a.photo_groups.push(PhotoGroup { record: i, photos });
                     g += 1;
                 }
@@ -153,28 +172,31 @@ pub fn associate(
         if visual && (v_w == 0 || v_p == 0) {
             (v_w, v_p) = (0, 0);
         }
-        let (t_w, t_p) = (n_w - v_w, n_p - v_p);
+        // WiFi groups: the last ones in time. Photo groups: spread around the ring.
+        let (train_w, val_w): (Vec<usize>, Vec<usize>) = (
+            (first_w..first_w + n_w - v_w).collect(),
+            (first_w + n_w - v_w..first_w + n_w).collect(),
+        );
+        let (train_p, val_p) = split_spread(first_p, n_p, v_p);
         let per = settings.pairs_per_point;
         let val_per = per.map(|p| ((p as f64 * vf / (1.0 - vf).max(1e-9)).ceil()) as usize);
-        // Training pairs over (first_w .. first_w + t_w) × (first_p .. first_p + t_p),
-        // validation pairs over the held-out groups after them.
-        for (split, w0, nw, p0, np, count) in [
-            (0, first_w, t_w, first_p, t_p, per),
-            (1, first_w + t_w, v_w, first_p + t_p, v_p, val_per),
-        ] {
-            let total = if visual { nw * np } else { nw };
+        // Training pairs over the training WiFi × photo groups, validation pairs over the
+        // held-out ones.
+        for (split, w, p, count) in [(0, &train_w, &train_p, per), (1, &val_w, &val_p, val_per)] {
+            let np = p.len();
+            let total = if visual { w.len() * np } else { w.len() };
             let out = if split == 0 { &mut a.train } else { &mut a.val };
             for j in draw(total, count, &mut rng) {
                 out.push(if visual {
                     Sample {
                         cell: c,
-                        scans: w0 + j / np,
-                        photos: Some(p0 + j % np),
+                        scans: w[j / np],
+                        photos: Some(p[j % np]),
                     }
                 } else {
                     Sample {
                         cell: c,
-                        scans: w0 + j,
+                        scans: w[j],
                         photos: None,
                     }
                 });

@@ -114,10 +114,23 @@ pub fn perturb_wifi(
     }
 }
 
+/// Depth of the scene the viewpoint perturbation assumes for a whole photo, in metres: the
+/// distance to the walls and furniture that fill most of an indoor view (corridors of
+/// teaching buildings are 2–3 m wide, rooms 6–8 m deep; a view along a corridor shows both
+/// near side walls and its far end).
+pub const VIEW_DEPTH_M: f64 = 3.0;
+
+/// Horizontal field of view the viewpoint perturbation assumes, in degrees: the RGB camera
+/// of TIAGo's head (Orbbec Astra S, 60° × 49.5°), the simulator's default.
+pub const VIEW_HFOV_DEG: f64 = 60.0;
+
 /// Perturbs `count` photos stored as planes (R, G, B of `side × side` each, photo after
 /// photo, values in [0, 1]) by `a`: one shift for all of them (the robot's heading and the
-/// camera's pitch are off together), then per photo its own exposure, white balance,
-/// contrast and sensor noise (each photo is metered on its own), clamped to [0, 1].
+/// camera's pitch are off together), one displacement of the robot for all of them (with
+/// `viewpoint_m`: each photo is magnified or shifted sideways as the view from that
+/// displacement would be, for a scene at [`VIEW_DEPTH_M`]; the photos are `count` equal
+/// heading steps apart), then per photo its own exposure, white balance, contrast and
+/// sensor noise (each photo is metered on its own), clamped to [0, 1].
 pub fn perturb_photos(
     planes: &mut [f32],
     side: usize,
@@ -136,7 +149,17 @@ pub fn perturb_photos(
         "planes are not 3·count × side²"
     );
     let (dx, dy) = (rng.int_within(a.shift_px), rng.int_within(a.shift_px));
-    for photo in planes.chunks_exact_mut(3 * plane) {
+    // The robot's displacement from the surveyed spot, uniform in a disc: distance and
+    // direction relative to the first photo's heading.
+    let moved = (a.viewpoint_m > 0.0).then(|| {
+        let r = a.viewpoint_m * rng.uniform().sqrt();
+        (r, std::f64::consts::TAU * rng.uniform())
+    });
+    for (k, photo) in planes.chunks_exact_mut(3 * plane).enumerate() {
+        let warp = moved.map(|(r, alpha)| {
+            let rel = alpha - std::f64::consts::TAU * k as f64 / count as f64;
+            View::displaced(r * rel.cos(), r * rel.sin(), side, dx, dy)
+        });
         let exposure = (a.exposure_stops * rng.normal()).exp2();
         let contrast = (1.0 + a.contrast * rng.normal()).clamp(0.5, 1.5) as f32;
         let sigma_px = if a.blur_px > 0.0 {
@@ -171,7 +194,9 @@ pub fn perturb_photos(
                 }
             }
             let gain = (exposure * (a.white_balance_stops * rng.normal()).exp2()) as f32;
-            if dx != 0 || dy != 0 {
+            if let Some(w) = &warp {
+                w.apply(ch, side, scratch);
+            } else if dx != 0 || dy != 0 {
                 shift(ch, side, dx, dy, scratch);
             }
             if sigma_px > 0.05 {
@@ -221,6 +246,51 @@ fn blur(ch: &mut [f32], side: usize, kernel: &[f32], scratch: &mut Vec<f32>) {
                     acc += w * scratch[sy * side + sx];
                 }
                 ch[y * side + x] = acc;
+            }
+        }
+    }
+}
+
+/// How a photo changes when the camera moves `forward_m` along its axis and `left_m` to its
+/// left, for a scene at [`VIEW_DEPTH_M`]: magnified by D / (D − forward) about the centre,
+/// shifted right by left · f / D pixels (f the focal length in pixels), plus a whole-pixel
+/// shift.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct View {
+    scale: f64,
+    shift_x: f64,
+    shift_y: f64,
+}
+
+impl View {
+    fn displaced(forward_m: f64, left_m: f64, side: usize, dx: isize, dy: isize) -> View {
+        let focal_px = side as f64 / 2.0 / (VIEW_HFOV_DEG.to_radians() / 2.0).tan();
+        let d = VIEW_DEPTH_M;
+        View {
+            scale: d / (d - forward_m.min(0.5 * d)),
+            shift_x: left_m * focal_px / d + dx as f64,
+            shift_y: dy as f64,
+        }
+    }
+
+    /// Resamples one `side × side` plane (bilinear, edge pixels repeated).
+    fn apply(&self, ch: &mut [f32], side: usize, scratch: &mut Vec<f32>) {
+        scratch.clear();
+        scratch.extend_from_slice(ch);
+        let c = (side as f64 - 1.0) / 2.0;
+        let last = side as f64 - 1.0;
+        let at = |x: usize, y: usize| scratch[y * side + x];
+        for y in 0..side {
+            let sy = ((y as f64 - c - self.shift_y) / self.scale + c).clamp(0.0, last);
+            let (y0, fy) = (sy.floor() as usize, (sy - sy.floor()) as f32);
+            let y1 = (y0 + 1).min(side - 1);
+            for x in 0..side {
+                let sx = ((x as f64 - c - self.shift_x) / self.scale + c).clamp(0.0, last);
+                let (x0, fx) = (sx.floor() as usize, (sx - sx.floor()) as f32);
+                let x1 = (x0 + 1).min(side - 1);
+                let top = at(x0, y0) + fx * (at(x1, y0) - at(x0, y0));
+                let bottom = at(x0, y1) + fx * (at(x1, y1) - at(x0, y1));
+                ch[y * side + x] = top + fy * (bottom - top);
             }
         }
     }
@@ -471,5 +541,83 @@ mod tests {
             (mean - 0.5).abs() < 0.002 && (sd - 0.02).abs() < 0.002,
             "{mean} {sd}"
         );
+    }
+
+    /// A bright centred square of side `half · 2` in a dark 58-pixel plane.
+    fn square(side: usize, half: usize) -> Vec<f32> {
+        let c = side / 2;
+        (0..side * side)
+            .map(|i| {
+                let (x, y) = (i % side, i / side);
+                (x.abs_diff(c) < half && y.abs_diff(c) < half) as u8 as f32
+            })
+            .collect()
+    }
+
+    fn centroid_x(ch: &[f32], side: usize) -> f64 {
+        let (mut m, mut w) = (0.0, 0.0);
+        for (i, &v) in ch.iter().enumerate() {
+            m += (i % side) as f64 * v as f64;
+            w += v as f64;
+        }
+        m / w
+    }
+
+    #[test]
+    fn stepping_forward_magnifies_a_view_and_stepping_left_shifts_it_right() {
+        let side = 58;
+        let orig = square(side, 10);
+        let area = |ch: &[f32]| ch.iter().map(|&v| v as f64).sum::<f64>();
+        // 0.6 m forward at 3 m: magnified by 3 / 2.4 = 1.25, the area by 1.5625.
+        let mut ch = orig.clone();
+        View::displaced(0.6, 0.0, side, 0, 0).apply(&mut ch, side, &mut Vec::new());
+        let ratio = area(&ch) / area(&orig);
+        assert!((ratio - 1.5625).abs() < 0.08, "{ratio}");
+        // Backward: smaller.
+        let mut ch = orig.clone();
+        View::displaced(-0.6, 0.0, side, 0, 0).apply(&mut ch, side, &mut Vec::new());
+        assert!(area(&ch) / area(&orig) < 0.8);
+        // 0.3 m to the left: the scene moves right by 0.3 · f / 3 = 5.0 px (f = 29 / tan 30°).
+        let mut ch = orig.clone();
+        View::displaced(0.0, 0.3, side, 0, 0).apply(&mut ch, side, &mut Vec::new());
+        let moved = centroid_x(&ch, side) - centroid_x(&orig, side);
+        assert!((moved - 5.02).abs() < 0.1, "{moved}");
+    }
+
+    #[test]
+    fn one_displacement_moves_opposite_photos_of_a_ring_oppositely() {
+        // Four photos 90° apart, each the same square: for any draw, the photo facing the
+        // way the robot moved grows where the one facing back shrinks, and the two side
+        // photos shift in opposite directions.
+        let side = 58;
+        let a = PhotoAugment {
+            viewpoint_m: 0.5,
+            ..PhotoAugment::NONE
+        };
+        let one = square(side, 10);
+        let area = |ch: &[f32]| ch.iter().map(|&v| v as f64).sum::<f64>();
+        let a0 = area(&one);
+        let mut changed = 0;
+        for key in 0..20 {
+            let mut p: Vec<f32> = (0..12).flat_map(|_| one.clone()).collect();
+            perturb_photos(
+                &mut p,
+                side,
+                4,
+                &a,
+                &mut SampleRng::new(key),
+                &mut Vec::new(),
+            );
+            let plane = |k: usize| &p[3 * k * side * side..(3 * k + 1) * side * side];
+            let (g0, g2) = (area(plane(0)) - a0, area(plane(2)) - a0);
+            assert!(g0 * g2 <= 1e-3, "key {key}: {g0} {g2}");
+            let (s1, s3) = (
+                centroid_x(plane(1), side) - 28.5,
+                centroid_x(plane(3), side) - 28.5,
+            );
+            assert!(s1 * s3 <= 1e-3, "key {key}: {s1} {s3}");
+            changed += (g0.abs() > 5.0) as usize;
+        }
+        assert!(changed > 10, "{changed} of 20 draws moved the robot");
     }
 }

@@ -152,6 +152,13 @@ pub struct PhotoAugment {
     /// (Absent in a model file: 0.)
     #[serde(default)]
     pub blur_px: f64,
+    /// Largest displacement of the robot from its surveyed spot, in metres: each sample's
+    /// photos are warped as the views from a spot drawn uniformly in a disc of this radius
+    /// would look (forward: magnified; sideways: shifted), for a scene at
+    /// [`super::augment::VIEW_DEPTH_M`]. A query is taken anywhere between surveyed
+    /// points, the survey's photos only at them. (Absent in a model file: 0.)
+    #[serde(default)]
+    pub viewpoint_m: f64,
 }
 
 impl PhotoAugment {
@@ -164,6 +171,7 @@ impl PhotoAugment {
         shift_px: 0,
         occlusion: 0.0,
         blur_px: 0.0,
+        viewpoint_m: 0.0,
     };
 
     /// Whether anything is perturbed.
@@ -181,6 +189,12 @@ const OCCLUSION: f64 = 0.0;
 /// pixel `double_layer` lost 0.4–0.5 m on the default scenario's sweep seeds (f_wv trained
 /// worse) for little gain in f_v (BENCHMARKS.md, "Robust learning").
 const BLUR_PX: f64 = 0.0;
+
+/// The robust recipe's largest displacement (see [`PhotoAugment::viewpoint_m`]), in metres:
+/// none. At 0.5 m f_v trained slower (78 % against 91 % training accuracy after the default
+/// 8 epochs) and the default scenario's sweep seeds, over two training seeds, gave it no
+/// clear gain while `double_layer` lost 0.1–0.2 m (BENCHMARKS.md, "Robust learning").
+const VIEWPOINT_M: f64 = 0.0;
 
 impl Default for PhotoAugment {
     /// The robust recipe's perturbations:
@@ -202,6 +216,7 @@ impl Default for PhotoAugment {
             shift_px: 2,
             occlusion: OCCLUSION,
             blur_px: BLUR_PX,
+            viewpoint_m: VIEWPOINT_M,
         }
     }
 }
@@ -240,6 +255,10 @@ pub struct RecipeOverrides {
     pub occlusion: Option<f64>,
     /// [`PhotoAugment::blur_px`].
     pub blur_px: Option<f64>,
+    /// [`PhotoAugment::viewpoint_m`].
+    pub viewpoint_m: Option<f64>,
+    /// [`super::TrainSettings::photo_order_from_deg`].
+    pub photo_order_from_deg: Option<f64>,
 }
 
 impl RecipeOverrides {
@@ -254,6 +273,7 @@ impl RecipeOverrides {
         set(&mut s.selection, self.selection);
         set(&mut s.calibrate, self.calibrate);
         set(&mut s.warmup_epochs, self.warmup_epochs);
+        set(&mut s.photo_order_from_deg, self.photo_order_from_deg);
         let (w, p) = (&mut s.wifi_augment, &mut s.photo_augment);
         set(&mut w.ap_vanish_max, self.ap_vanish_max);
         set(&mut w.ap_offset_db, self.ap_offset_db);
@@ -266,5 +286,6 @@ impl RecipeOverrides {
         set(&mut p.shift_px, self.shift_px);
         set(&mut p.occlusion, self.occlusion);
         set(&mut p.blur_px, self.blur_px);
+        set(&mut p.viewpoint_m, self.viewpoint_m);
     }
 }

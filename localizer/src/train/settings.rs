@@ -17,6 +17,9 @@ pub const DEFAULT_PAIRS_PER_POINT: usize = 200;
 /// about 50 often), where K = 58 also localized better than 128 (BENCHMARKS.md, fusion's
 /// UJI figures) and trains about 6× faster.
 pub const DEFAULT_MAX_APS: usize = 58;
+/// The robust recipe's [`TrainSettings::photo_order_from_deg`]: halfway between the floor
+/// plan's axes.
+pub const PHOTO_ORDER_FROM_DEG: f64 = -45.0;
 
 /// How to train a model from a survey dataset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -42,7 +45,8 @@ pub struct TrainSettings {
     /// (the paper's 100 × 100). A WiFi-only model draws WiFi groups.
     pub pairs_per_point: Option<usize>,
     /// Share of each point's WiFi groups and photo groups held out for validation (the last
-    /// ones in time and angle), so validation samples share no scan or photo with training.
+    /// WiFi groups in time; photo groups spread around the ring), so validation samples
+    /// share no scan or photo with training.
     pub val_fraction: f64,
     /// Epochs without better validation figures (by `selection`) before training stops.
     pub patience: usize,
@@ -66,6 +70,16 @@ pub struct TrainSettings {
     pub scans_per_query: usize,
     /// S, photos per query.
     pub photos_per_query: usize,
+    /// The heading, in degrees counter-clockwise from the floor plan's x axis, from which a
+    /// query's photos are put in heading order for the networks
+    /// ([`crate::features::photos::canonical_order`]). The robust default −45°: floor plans
+    /// are drawn with their corridors along the axes, so a robot driving a corridor faces
+    /// within a few degrees of a multiple of 90°; an order starting there (0°, wivi's first
+    /// order, kept by the paper's recipe, which says none) puts those queries on its seam,
+    /// where a degree of heading noise turns the four photos by one slot. Absent in models
+    /// from before it existed: 0°.
+    #[serde(default)]
+    pub photo_order_from_deg: f64,
     /// Side of the network inputs, in pixels; `None`: the photos' side, or for a WiFi-only
     /// model K (at least 16, the smallest side LeNet takes).
     pub input_side: Option<usize>,
@@ -90,6 +104,7 @@ impl TrainSettings {
                 calibrate: false,
                 wifi_augment: WifiAugment::NONE,
                 photo_augment: PhotoAugment::NONE,
+                photo_order_from_deg: 0.0,
                 ..TrainSettings::default()
             },
         }
@@ -132,6 +147,13 @@ impl TrainSettings {
                 format!("must be a share in [0, 1), is {}", self.val_fraction),
             );
         }
+        let from = self.photo_order_from_deg;
+        if !(from.is_finite() && (-360.0..=360.0).contains(&from)) {
+            return bad(
+                "photo_order_from_deg",
+                format!("must be a heading in [-360, 360] degrees, is {from}"),
+            );
+        }
         if !self.features.floor_dbm.is_finite() {
             return bad("floor_dbm", "must be a number".into());
         }
@@ -148,6 +170,7 @@ impl TrainSettings {
             ("noise", p.noise, false),
             ("occlusion", p.occlusion, true),
             ("blur_px", p.blur_px, false),
+            ("viewpoint_m", p.viewpoint_m, false),
         ] {
             if share && !(v.is_finite() && (0.0..1.0).contains(&v)) {
                 return bad(name, format!("must be a share in [0, 1), is {v}"));
@@ -155,6 +178,16 @@ impl TrainSettings {
             if !finite_at_least(v, 0.0) {
                 return bad(name, format!("must be a number ≥ 0, is {v}"));
             }
+        }
+        if p.viewpoint_m > 0.5 * super::augment::VIEW_DEPTH_M {
+            return bad(
+                "viewpoint_m",
+                format!(
+                    "must be at most {} m (half the scene depth the warp assumes), is {}",
+                    0.5 * super::augment::VIEW_DEPTH_M,
+                    p.viewpoint_m
+                ),
+            );
         }
         if p.shift_px > 8 {
             return bad(
@@ -188,6 +221,7 @@ impl Default for TrainSettings {
             max_aps: DEFAULT_MAX_APS,
             scans_per_query: DEFAULT_SCANS_PER_QUERY,
             photos_per_query: DEFAULT_PHOTOS_PER_QUERY,
+            photo_order_from_deg: PHOTO_ORDER_FROM_DEG,
             input_side: None,
             features: FeatureSettings::default(),
             threads: None,

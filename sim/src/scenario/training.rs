@@ -65,6 +65,10 @@ pub struct TrainingSpec {
     pub occlusion: Option<f64>,
     /// Largest Gaussian blur σ of a training photo, in pixels.
     pub blur_px: Option<f64>,
+    /// Heading in degrees from which a query's photos are ordered for the networks.
+    pub photo_order_from_deg: Option<f64>,
+    /// Largest displacement from the surveyed spot a training photo is warped for, metres.
+    pub viewpoint_m: Option<f64>,
     /// Most APs the model keeps.
     pub max_aps: Option<usize>,
     /// RSSI given to an AP not heard, in dBm.
@@ -172,6 +176,8 @@ impl TrainingSpec {
             shift_px: self.shift_px,
             occlusion: self.occlusion,
             blur_px: self.blur_px,
+            photo_order_from_deg: self.photo_order_from_deg,
+            viewpoint_m: self.viewpoint_m,
         }
         .apply(&mut s);
         s.features.floor_dbm = self.floor_dbm.unwrap_or(s.features.floor_dbm);
@@ -247,6 +253,10 @@ mod tests {
         assert_eq!(field("ap_offset_db = nan"), "ap_offset_db");
         assert_eq!(field("photo_noise = -1.0"), "photo_noise");
         assert_eq!(field("shift_px = 20"), "shift_px");
+        assert_eq!(
+            field("photo_order_from_deg = 400.0"),
+            "photo_order_from_deg"
+        );
         assert!(toml::from_str::<TrainingSpec>("epoch = 3").is_err());
     }
 
@@ -258,6 +268,7 @@ mod tests {
         let s = robust.settings(&test, 100, &seeds);
         assert_eq!(s.recipe, Recipe::Robust);
         assert!(s.calibrate && s.val_fraction > 0.0 && s.wifi_augment.is_active());
+        assert_eq!(s.photo_order_from_deg, -45.0);
         let paper: TrainingSpec =
             toml::from_str("recipe = \"paper\"\nap_vanish_max = 0.2").unwrap();
         let p = paper.settings(&test, 100, &seeds);
@@ -265,6 +276,7 @@ mod tests {
         assert_eq!((p.val_fraction, p.calibrate), (0.0, false));
         assert_eq!(p.selection, Selection::Last);
         assert_eq!(p.wifi_augment.ap_vanish_max, 0.2);
+        assert_eq!(p.photo_order_from_deg, 0.0);
         assert!(!p.photo_augment.is_active());
     }
 }

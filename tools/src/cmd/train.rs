@@ -133,6 +133,14 @@ pub struct TrainArgs {
     /// Largest Gaussian blur σ of a training photo, in pixels [default: robust 0, paper 0].
     #[arg(long)]
     pub blur_px: Option<f64>,
+    /// Heading (degrees from the floor plan's x axis) from which a query's photos are put in
+    /// order for the networks [default: robust -45, halfway between the axes; paper 0].
+    #[arg(long, allow_hyphen_values = true)]
+    pub photo_order_from_deg: Option<f64>,
+    /// Largest displacement of the robot from its surveyed spot that a training photo is
+    /// warped for, metres [default: robust 0, paper 0].
+    #[arg(long)]
+    pub viewpoint_m: Option<f64>,
     /// M, RSSI scans per query.
     #[arg(long, default_value_t = DEFAULT_SCANS_PER_QUERY)]
     pub scans_per_query: usize,
@@ -238,6 +246,8 @@ impl TrainArgs {
             shift_px: self.shift_px,
             occlusion: self.occlusion,
             blur_px: self.blur_px,
+            photo_order_from_deg: self.photo_order_from_deg,
+            viewpoint_m: self.viewpoint_m,
         }
         .apply(&mut s);
         s
