@@ -23,6 +23,11 @@ fn encode() -> &'static [u8] {
     })
 }
 
+/// Linear light in 0–65535 (clamped) as an sRGB byte, from the filter's table.
+pub fn encode_linear16(l: u32) -> u8 {
+    encode()[l.min(65535) as usize]
+}
+
 /// The layout of views in a supersampled atlas.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct AtlasLayout {

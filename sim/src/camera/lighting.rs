@@ -21,9 +21,9 @@ const AMBIENT_ARTIFICIAL: f32 = 0.28;
 /// Luminance of the daylit sky seen through a window, relative to the ceiling lights.
 const SKY_RADIANCE: f32 = 5.0;
 /// Colour of the ceiling lights (neutral white, 4000 K), linear RGB.
-const LIGHT_COLOUR: [f32; 3] = [1.0, 0.96, 0.9];
+pub const LIGHT_COLOUR: [f32; 3] = [1.0, 0.96, 0.9];
 /// Colour of daylight (overcast sky, 6500 K), linear RGB.
-const DAY_COLOUR: [f32; 3] = [0.92, 0.97, 1.06];
+pub const DAY_COLOUR: [f32; 3] = [0.92, 0.97, 1.06];
 /// Lights farther than this do not light a point, in metres.
 const LIGHT_REACH_M: f32 = 9.0;
 

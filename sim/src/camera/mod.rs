@@ -22,6 +22,7 @@ mod box_filter;
 mod conditions;
 mod designs;
 mod error;
+mod exposure;
 mod floor;
 pub mod font;
 mod furniture;
@@ -46,6 +47,7 @@ mod workers;
 
 pub use conditions::{Conditions, FurnitureMove, Light, Person, PosterChange};
 pub use error::CameraError;
+pub use exposure::{ControlMode, ExposureParams, Metering, PhotoExposure};
 pub use params::{BackendChoice, CameraParams, FilterSide, SensorNoise};
 pub use sheet::{contact_sheet, sheet_views, RgbImage, SheetView};
 
@@ -239,11 +241,27 @@ impl Camera {
         self.workers[0].renderer.capacity
     }
 
-    /// Renders `views` under `conditions`: `size_px × size_px × 3` bytes per view, RGB8
-    /// (sRGB), row-major from the top-left, view after view, on lavapipe by several devices
-    /// side by side (`CameraParams::devices`). Same scene, poses, conditions and settings
-    /// give the same bytes on the same backend, whatever the devices and threads.
+    /// Renders `views` under `conditions`, the photos of one session in the order taken:
+    /// `size_px × size_px × 3` bytes per view, RGB8 (sRGB), row-major from the top-left, view
+    /// after view, on lavapipe by several devices side by side (`CameraParams::devices`).
+    /// With auto exposure or white balance each photo starts from the settings of the one
+    /// before ([`Camera::expose`]). Same scene, poses, conditions and settings give the same
+    /// bytes on the same backend, whatever the devices and threads.
     pub fn render(
+        &mut self,
+        views: &[View],
+        conditions: &Conditions,
+    ) -> Result<Vec<u8>, CameraError> {
+        let mut pixels = self.render_raw(views, conditions)?;
+        self.expose(&mut pixels, views, conditions.frame_seed)?;
+        Ok(pixels)
+    }
+
+    /// Renders `views` under `conditions` as the sensor sees them before the camera's auto
+    /// controls: with every control fixed the photos themselves (noise included), else at the
+    /// base exposure without white balance or noise, for [`Camera::expose`] to finish. Each
+    /// view's bytes depend on it alone, not on the others of the call.
+    pub fn render_raw(
         &mut self,
         views: &[View],
         conditions: &Conditions,
@@ -284,7 +302,11 @@ impl Camera {
             1 => cap,
             _ => PIECE_VIEWS.min(cap),
         };
-        let sd = self.params.noise.read_noise_dn;
+        // With auto controls the noise comes after the gain (`expose`).
+        let sd = match self.params.exposure.is_fixed() {
+            true => self.params.noise.read_noise_dn,
+            false => 0.0,
+        };
         render_pieces(
             &mut self.workers,
             &setups,
@@ -295,6 +317,50 @@ impl Camera {
             &|img, rng| add_noise(sd, img, rng),
         )?;
         Ok(out)
+    }
+
+    /// Finishes the raw photos `pixels` of `views` (from [`Camera::render_raw`]), one
+    /// session's in the order taken, with `frame_seed` the conditions' seed: meters each, runs
+    /// auto exposure and white balance over them in order (the first settled on its own
+    /// metering), applies each photo's gains and then its read noise, times its analogue gain.
+    /// Nothing to do when every control is fixed. Returns each photo's settings.
+    pub fn expose(
+        &self,
+        pixels: &mut [u8],
+        views: &[View],
+        frame_seed: u64,
+    ) -> Result<Vec<PhotoExposure>, CameraError> {
+        let size = self.params.size_px as usize;
+        let per_view = size * size * 3;
+        if pixels.len() != views.len() * per_view {
+            return Err(CameraError::Param {
+                field: "pixels",
+                message: format!(
+                    "hold {} bytes, {} views need {}",
+                    pixels.len(),
+                    views.len(),
+                    views.len() * per_view
+                ),
+            });
+        }
+        let p = &self.params;
+        if p.exposure.is_fixed() {
+            return Ok(vec![p.exposure.base(); views.len()]);
+        }
+        let meters: Vec<Metering> = pixels.chunks(per_view).map(exposure::meter).collect();
+        let settings = p.exposure.settle(&meters, p.exposure_ev);
+        let auto = p.exposure.mode == ControlMode::Auto;
+        for ((img, v), s) in pixels.chunks_mut(per_view).zip(views).zip(&settings) {
+            let (mut rng, jitter_ev) = self.view_rng(v, frame_seed);
+            // A fixed exposure's compensation and jitter were rendered in (`setup`).
+            let e = match auto {
+                true => s.exposure_ms * s.gain / p.exposure.base_exposure_ms * 2f32.powf(jitter_ev),
+                false => 1.0,
+            };
+            exposure::apply_gains(img, s.white_balance.map(|w| w * e));
+            add_noise(p.noise.read_noise_dn * s.gain, img, &mut rng);
+        }
+        Ok(settings)
     }
 
     /// Rebuilds what the day's changes touch: moved furniture, changed posters, people.
@@ -337,12 +403,12 @@ impl Camera {
         }
     }
 
-    /// The uniform and frustum of one view, and the generator of its sensor noise.
-    fn setup(&self, v: &View, c: &Conditions) -> (ViewSetup, ChaCha8Rng) {
+    /// The generator of one view's sensor noise, after its exposure jitter (in EV) was drawn.
+    fn view_rng(&self, v: &View, frame_seed: u64) -> (ChaCha8Rng, f32) {
         let p = &self.params;
         let seed = [
             p.noise.seed,
-            c.frame_seed,
+            frame_seed,
             v.x.to_bits() as u64,
             v.y.to_bits() as u64,
             v.yaw_rad.to_bits() as u64,
@@ -354,6 +420,18 @@ impl Camera {
             Normal::new(0.0, p.noise.exposure_jitter_ev).map_or(0.0, |n| n.sample(&mut rng))
         } else {
             0.0
+        };
+        (rng, jitter_ev)
+    }
+
+    /// The uniform and frustum of one view, and the generator of its sensor noise.
+    fn setup(&self, v: &View, c: &Conditions) -> (ViewSetup, ChaCha8Rng) {
+        let p = &self.params;
+        let (rng, jitter_ev) = self.view_rng(v, c.frame_seed);
+        // Auto exposure renders at the base exposure and scales after metering (`expose`).
+        let gain = match p.exposure.mode {
+            ControlMode::Fixed => 2f32.powf(p.exposure_ev + jitter_ev),
+            ControlMode::Auto => 1.0,
         };
         let tilt = p.tilt_deg.to_radians();
         let eye = [v.x, v.y, p.height_m];
@@ -375,7 +453,7 @@ impl Camera {
         };
         let uniform = ViewUniform {
             view_proj,
-            eye: [eye[0], eye[1], eye[2], 2f32.powf(p.exposure_ev + jitter_ev)],
+            eye: [eye[0], eye[1], eye[2], gain],
             light: [
                 light.artificial(),
                 light.daylight(),

@@ -1,6 +1,6 @@
 //! Camera settings: where the head camera sits, what it sees, how it is rendered.
 
-use super::CameraError;
+use super::{CameraError, ExposureParams};
 use serde::{Deserialize, Serialize};
 
 /// Which wgpu backend renders.
@@ -33,8 +33,8 @@ pub enum FilterSide {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorNoise {
-    /// Standard deviation of additive Gaussian read noise per channel, in 8-bit digital
-    /// numbers; 0 turns it off.
+    /// Standard deviation of additive Gaussian read noise per channel at unit gain, in 8-bit
+    /// digital numbers (with auto exposure, times the photo's analogue gain); 0 turns it off.
     #[serde(default)]
     pub read_noise_dn: f32,
     /// Standard deviation of the per-photo exposure error (auto-exposure jitter), in EV
@@ -79,9 +79,13 @@ pub struct CameraParams {
     /// Supersampling: each output pixel is the box-filtered mean of `s × s` rendered pixels.
     #[serde(default = "default_supersample")]
     pub supersample: u32,
-    /// Exposure compensation, in EV (stops); 0 is the nominal exposure.
+    /// Exposure compensation, in EV (stops); 0 is the nominal exposure: with auto exposure
+    /// it scales the target, with a fixed one the base exposure.
     #[serde(default)]
     pub exposure_ev: f32,
+    /// Auto exposure and white balance (`[camera.exposure]`).
+    #[serde(default)]
+    pub exposure: ExposureParams,
     /// Sensor noise and exposure jitter.
     #[serde(default)]
     pub noise: SensorNoise,
@@ -137,6 +141,7 @@ impl Default for CameraParams {
             size_px: default_size(),
             supersample: default_supersample(),
             exposure_ev: 0.0,
+            exposure: ExposureParams::default(),
             noise: SensorNoise::default(),
             backend: BackendChoice::Auto,
             filter: FilterSide::Auto,
@@ -184,6 +189,7 @@ impl CameraParams {
                 format!("must lie in −10…10 EV, is {}", self.exposure_ev),
             );
         }
+        self.exposure.validate()?;
         let n = &self.noise;
         if !(n.read_noise_dn.is_finite() && (0.0..=100.0).contains(&n.read_noise_dn)) {
             return bad(

@@ -243,8 +243,8 @@ fn run(
                             .iter()
                             .map(|p| sensors.shots(p))
                             .collect();
-                        let flat: Vec<_> = shots.iter().flatten().cloned().collect();
-                        (shots, render_shots(cam, sensors, &flat)?)
+                        let pixels = render_shots(cam, sensors, &shots)?;
+                        (shots, pixels)
                     }
                     None => (vec![Vec::new(); chunk.len()], Vec::new()),
                 };

@@ -130,15 +130,19 @@ impl DaySensors<'_> {
     }
 }
 
-/// Renders `shots` with `camera`: shots showing the same people are rendered together, one
-/// submit per group (in first-appearance order); the pixels come back in shot order.
+/// Renders the photos of `sessions` (each one standing session's shots, in the order taken)
+/// with `camera`: shots showing the same people are rendered together, one submit per group
+/// (in first-appearance order), then each session's photos are exposed in order
+/// ([`Camera::expose`]: auto exposure carries over from one photo to the next); the pixels
+/// come back in shot order, session after session.
 pub fn render_shots(
     camera: &mut Camera,
     sensors: &DaySensors,
-    shots: &[Shot],
+    sessions: &[Vec<Shot>],
 ) -> Result<Vec<u8>, camera::CameraError> {
     let size = camera.params().size_px as usize;
     let per = size * size * 3;
+    let shots: Vec<&Shot> = sessions.iter().flatten().collect();
     let mut out = vec![0u8; shots.len() * per];
     let mut groups: Vec<(&[camera::Person], Vec<usize>)> = Vec::new();
     for (i, s) in shots.iter().enumerate() {
@@ -149,10 +153,17 @@ pub fn render_shots(
     }
     for (people, members) in groups {
         let views: Vec<View> = members.iter().map(|&i| shots[i].view).collect();
-        let pixels = camera.render(&views, &sensors.conditions(people))?;
+        let pixels = camera.render_raw(&views, &sensors.conditions(people))?;
         for (k, &i) in members.iter().enumerate() {
             out[i * per..(i + 1) * per].copy_from_slice(&pixels[k * per..(k + 1) * per]);
         }
+    }
+    let mut from = 0;
+    for session in sessions {
+        let views: Vec<View> = session.iter().map(|s| s.view).collect();
+        let to = from + session.len() * per;
+        camera.expose(&mut out[from..to], &views, sensors.frame_seed)?;
+        from = to;
     }
     Ok(out)
 }
