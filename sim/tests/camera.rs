@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use wivi_sim::camera::{
-    Camera, CameraError, CameraParams, Conditions, FurnitureMove, Light, Person, PosterChange,
-    RgbImage, SensorNoise, View,
+    Camera, CameraError, CameraParams, Conditions, ExposureParams, FurnitureMove, Light, Person,
+    PosterChange, RgbImage, SensorNoise, View,
 };
 use wivi_sim::Scene;
 
@@ -27,15 +27,24 @@ fn scene() -> &'static Scene {
     SCENE.get_or_init(|| Scene::load(&fixture("camera-floor.toml")).expect("the test floor loads"))
 }
 
-/// One camera with default settings, shared by the tests (opening a device and building
+/// The default settings with exposure and white balance fixed: these tests are about what
+/// the renderer draws (`camera_exposure.rs` tests the auto controls), and the committed
+/// reference images are the fixed camera's.
+fn fixed() -> CameraParams {
+    CameraParams {
+        exposure: ExposureParams::fixed(),
+        ..CameraParams::default()
+    }
+}
+
+/// One camera with fixed exposure, shared by the tests (opening a device and building
 /// the meshes takes most of a second).
 fn camera() -> MutexGuard<'static, Camera> {
     static CAMERA: OnceLock<Mutex<Camera>> = OnceLock::new();
     CAMERA
         .get_or_init(|| {
             Mutex::new(
-                Camera::new(scene(), CameraParams::default())
-                    .expect("a graphics adapter (lavapipe without a GPU)"),
+                Camera::new(scene(), fixed()).expect("a graphics adapter (lavapipe without a GPU)"),
             )
         })
         .lock()
@@ -323,7 +332,7 @@ fn the_same_inputs_give_the_same_bytes_whatever_the_batching() {
         scene(),
         CameraParams {
             max_views_per_submit: 5,
-            ..Default::default()
+            ..fixed()
         },
     )
     .unwrap();
@@ -366,16 +375,7 @@ fn the_same_bytes_whatever_the_devices() {
         skin: "#d7a98a".into(),
         hair: "#2b1d14".into(),
     });
-    let with = |devices| {
-        Camera::new(
-            scene(),
-            CameraParams {
-                devices,
-                ..Default::default()
-            },
-        )
-        .unwrap()
-    };
+    let with = |devices| Camera::new(scene(), CameraParams { devices, ..fixed() }).unwrap();
     let (mut alone, mut pair) = (with(1), with(2));
     // One view opens one device; the second opens with the changes already in force.
     let first = pair.render(&views[..1], &changed).unwrap();
@@ -412,7 +412,7 @@ fn occlusion_culling_changes_no_pixel() {
         scene(),
         CameraParams {
             occlusion_culling: false,
-            ..Default::default()
+            ..fixed()
         },
     )
     .unwrap();
@@ -442,7 +442,7 @@ fn sensor_noise_and_exposure_are_seeded() {
             exposure_jitter_ev: 0.0,
             seed: 7,
         },
-        ..Default::default()
+        ..fixed()
     };
     let mut cam = Camera::new(scene(), noisy).unwrap();
     let v = at(CLASSROOM);
@@ -473,7 +473,7 @@ fn sensor_noise_and_exposure_are_seeded() {
         scene(),
         CameraParams {
             exposure_ev: 1.0,
-            ..Default::default()
+            ..fixed()
         },
     )
     .unwrap();
@@ -496,7 +496,7 @@ fn head_tilt_and_height_change_the_view() {
         CameraParams {
             tilt_deg: -30.0,
             height_m: 1.1,
-            ..Default::default()
+            ..fixed()
         },
     )
     .unwrap();
@@ -538,7 +538,7 @@ fn bad_conditions_and_poses_are_clear_errors() {
         scene(),
         CameraParams {
             supersample: 9,
-            ..Default::default()
+            ..fixed()
         },
     )
     .err()
@@ -549,7 +549,7 @@ fn bad_conditions_and_poses_are_clear_errors() {
     );
     let e = CameraParams {
         devices: 9,
-        ..Default::default()
+        ..fixed()
     }
     .validate()
     .unwrap_err();
@@ -570,7 +570,7 @@ fn the_box_filter_gives_the_same_pixels_in_a_compute_pass_and_on_the_cpu() {
         scene(),
         CameraParams {
             filter: wivi_sim::camera::FilterSide::Gpu,
-            ..Default::default()
+            ..fixed()
         },
     )
     .unwrap();
@@ -578,7 +578,7 @@ fn the_box_filter_gives_the_same_pixels_in_a_compute_pass_and_on_the_cpu() {
         scene(),
         CameraParams {
             filter: wivi_sim::camera::FilterSide::Cpu,
-            ..Default::default()
+            ..fixed()
         },
     )
     .unwrap();
@@ -601,7 +601,7 @@ fn the_box_filter_gives_the_same_pixels_in_a_compute_pass_and_on_the_cpu() {
 fn the_gl_backend_renders_what_vulkan_renders() {
     let gl = CameraParams {
         backend: wivi_sim::camera::BackendChoice::Gl,
-        ..Default::default()
+        ..fixed()
     };
     let mut gl = match Camera::new(scene(), gl) {
         Ok(c) => c,
@@ -638,7 +638,7 @@ fn a_camera_can_move_to_another_thread() {
     let c = Conditions::default();
     let v = at(CORRIDOR);
     let here = one(v, &c);
-    let mut own = Camera::new(scene(), CameraParams::default()).unwrap();
+    let mut own = Camera::new(scene(), fixed()).unwrap();
     let there = std::thread::spawn(move || own.render(&[v], &c).unwrap())
         .join()
         .unwrap();

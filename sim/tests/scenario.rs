@@ -73,6 +73,34 @@ fn bad_scenarios_name_the_file_and_the_field() {
             "bad.toml: robot.camera.height_m: must lie in 0.05–10 m, is 40",
         ),
         (
+            q.replace(
+                "height_m = 1.25",
+                "height_m = 1.25\n[robot.camera.exposure]\ntarget_mean = -0.2",
+            ),
+            "bad.toml: robot.camera.exposure.target_mean: must lie between 0 and 1 (a mean linear luminance), is -0.2",
+        ),
+        (
+            q.replace(
+                "height_m = 1.25",
+                "height_m = 1.25\n[robot.camera.exposure]\ntime_constant_frames = 0",
+            ),
+            "bad.toml: robot.camera.exposure.time_constant_frames: must lie in 0–10000 frames (above 0), is 0",
+        ),
+        (
+            q.replace(
+                "height_m = 1.25",
+                "height_m = 1.25\n[robot.camera.exposure]\nmin_gain = 4.0\nmax_gain = 2.0",
+            ),
+            "bad.toml: robot.camera.exposure.max_gain: must not be below exposure.min_gain (4), is 2",
+        ),
+        (
+            q.replace(
+                "height_m = 1.25",
+                "height_m = 1.25\n[robot.camera.exposure]\nmode = \"manual\"",
+            ),
+            "bad.toml: line",
+        ),
+        (
             q.replace("pose_noise_m = 0.03", "pose_noise_m = -0.03"),
             "bad.toml: robot.pose_noise_m: must be a number ≥ 0, is -0.03",
         ),
