@@ -23,9 +23,9 @@ fn encode() -> &'static [u8] {
     })
 }
 
-/// Linear light in 0–65535 (clamped) as an sRGB byte, from the filter's table.
-pub fn encode_linear16(l: u32) -> u8 {
-    encode()[l.min(65535) as usize]
+/// The filter's table from linear light in 0–65535 to sRGB bytes, 65536 entries.
+pub fn encode_table() -> &'static [u8] {
+    encode()
 }
 
 /// The layout of views in a supersampled atlas.

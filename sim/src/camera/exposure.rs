@@ -7,7 +7,7 @@
 //!
 //! Every default cites its source here and in `README.md` beside this file.
 
-use super::box_filter::encode_linear16;
+use super::box_filter::encode_table;
 use super::lighting::{DAY_COLOUR, LIGHT_COLOUR};
 use super::texels::srgb_to_linear;
 use super::CameraError;
@@ -150,41 +150,49 @@ pub fn luminance(rgb: [f32; 3]) -> f32 {
     0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
 }
 
-/// sRGB byte to linear light.
-fn decode() -> &'static [f32; 256] {
-    static T: OnceLock<[f32; 256]> = OnceLock::new();
-    T.get_or_init(|| std::array::from_fn(|b| srgb_to_linear(b as u8)))
+/// sRGB byte to linear light in 0–65535, for integer sums.
+fn decode16() -> &'static [u32; 256] {
+    static T: OnceLock<[u32; 256]> = OnceLock::new();
+    T.get_or_init(|| std::array::from_fn(|b| (srgb_to_linear(b as u8) * 65535.0).round() as u32))
 }
 
 /// Meters one photo (sRGB RGB8): its mean linear RGB.
 pub fn meter(img: &[u8]) -> Metering {
-    let dec = decode();
-    let mut acc = [0f64; 3];
-    for p in img.chunks_exact(3) {
+    let dec = decode16();
+    // Integer sums (exact, and no chain of dependent float additions): 2^16 per pixel, so a
+    // u64 holds any image.
+    let mut acc = [0u64; 3];
+    for row in img.chunks(3 * 1024) {
+        let mut part = [0u32; 3];
+        for p in row.chunks_exact(3) {
+            part[0] += dec[p[0] as usize];
+            part[1] += dec[p[1] as usize];
+            part[2] += dec[p[2] as usize];
+        }
         for k in 0..3 {
-            acc[k] += dec[p[k] as usize] as f64;
+            acc[k] += part[k] as u64;
         }
     }
-    let n = (img.len() / 3).max(1) as f64;
+    let n = (img.len() / 3).max(1) as f64 * 65535.0;
     Metering {
-        rgb: acc.map(|a| (a / n) as f32),
+        rgb: acc.map(|a| (a as f64 / n) as f32),
     }
 }
 
 /// Multiplies each channel of `img` (sRGB RGB8) by `factor` in linear light, clipping at
 /// full scale.
 pub fn apply_gains(img: &mut [u8], factor: [f32; 3]) {
-    let dec = decode();
+    let (dec, enc) = (decode16(), encode_table());
+    // Factors in 16.16 fixed point: linear light (0–65535) × factor, integer all the way.
     let luts: [[u8; 256]; 3] = std::array::from_fn(|k| {
-        std::array::from_fn(|b| {
-            let l = (dec[b] * factor[k] * 65535.0).round().clamp(0.0, 65535.0);
-            encode_linear16(l as u32)
-        })
+        let f = (factor[k].clamp(0.0, 65535.0) * 65536.0).round() as u64;
+        std::array::from_fn(|b| enc[((dec[b] as u64 * f + 32768) >> 16).min(65535) as usize])
     });
+    let [r, g, b] = &luts;
     for p in img.chunks_exact_mut(3) {
-        for k in 0..3 {
-            p[k] = luts[k][p[k] as usize];
-        }
+        p[0] = r[p[0] as usize];
+        p[1] = g[p[1] as usize];
+        p[2] = b[p[2] as usize];
     }
 }
 

@@ -347,11 +347,15 @@ impl Camera {
         if p.exposure.is_fixed() {
             return Ok(vec![p.exposure.base(); views.len()]);
         }
-        let meters: Vec<Metering> = pixels.chunks(per_view).map(exposure::meter).collect();
-        let settings = p.exposure.settle(&meters, p.exposure_ev);
+        let threads = wivi_localizer::threads::thread_count();
+        let mut meters = vec![Metering { rgb: [0.0; 3] }; views.len()];
+        for_each_view(threads, pixels, per_view, &mut meters, &|img, _, m| {
+            *m = exposure::meter(img)
+        });
+        let mut settings = p.exposure.settle(&meters, p.exposure_ev);
         let auto = p.exposure.mode == ControlMode::Auto;
-        for ((img, v), s) in pixels.chunks_mut(per_view).zip(views).zip(&settings) {
-            let (mut rng, jitter_ev) = self.view_rng(v, frame_seed);
+        for_each_view(threads, pixels, per_view, &mut settings, &|img, i, s| {
+            let (mut rng, jitter_ev) = self.view_rng(&views[i], frame_seed);
             // A fixed exposure's compensation and jitter were rendered in (`setup`).
             let e = match auto {
                 true => s.exposure_ms * s.gain / p.exposure.base_exposure_ms * 2f32.powf(jitter_ev),
@@ -359,7 +363,7 @@ impl Camera {
             };
             exposure::apply_gains(img, s.white_balance.map(|w| w * e));
             add_noise(p.noise.read_noise_dn * s.gain, img, &mut rng);
-        }
+        });
         Ok(settings)
     }
 
@@ -488,6 +492,40 @@ const PIECE_VIEWS: usize = 16;
 /// The change in force for poster `id`: the last of `changes` naming it.
 fn effective_change(changes: &[PosterChange], id: &str) -> Option<PosterChange> {
     changes.iter().rev().find(|ch| ch.id == id).cloned()
+}
+
+/// Calls `f(image, index, item)` for each view's `per_view` bytes of `pixels` with its item of
+/// `items`, on up to `threads` threads for calls of many views (each view on its own: the
+/// result does not depend on the thread count).
+fn for_each_view<T: Send>(
+    threads: usize,
+    pixels: &mut [u8],
+    per_view: usize,
+    items: &mut [T],
+    f: &(dyn Fn(&mut [u8], usize, &mut T) + Sync),
+) {
+    let n = items.len();
+    // Below some 64 views a thread costs more than it saves (about 10 µs a view).
+    let threads = threads.clamp(1, 8).min(n / 32).max(1);
+    let per_thread = n.div_ceil(threads).max(1);
+    let part = |t: usize, px: &mut [u8], it: &mut [T]| {
+        for (k, (img, item)) in px.chunks_mut(per_view).zip(it.iter_mut()).enumerate() {
+            f(img, t * per_thread + k, item);
+        }
+    };
+    if threads == 1 {
+        part(0, pixels, items);
+        return;
+    }
+    std::thread::scope(|scope| {
+        for (t, (px, it)) in pixels
+            .chunks_mut(per_thread * per_view)
+            .zip(items.chunks_mut(per_thread))
+            .enumerate()
+        {
+            scope.spawn(move || part(t, px, it));
+        }
+    });
 }
 
 /// Adds Gaussian read noise of `sd` DN (none when 0) to `img` from `rng`.
