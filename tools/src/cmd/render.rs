@@ -6,8 +6,8 @@ use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use wivi_localizer::io::write_atomic;
 use wivi_sim::camera::{
-    contact_sheet, sheet_views, BackendChoice, Camera, CameraParams, Conditions, FilterSide, Light,
-    RgbImage, View,
+    contact_sheet, sheet_views, BackendChoice, Camera, CameraParams, Conditions, ControlMode,
+    ExposureParams, FilterSide, Light, RgbImage, View,
 };
 use wivi_sim::Scene;
 
@@ -74,6 +74,15 @@ impl From<FilterArg> for FilterSide {
     }
 }
 
+/// Exposure and white balance on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExposureArg {
+    /// Auto exposure and auto white balance (the robot's camera).
+    Auto,
+    /// Fixed: the base exposure at unit gain, no white balance (the unmetered images).
+    Fixed,
+}
+
 /// Camera settings shared by `render` and `bench render`.
 #[derive(Debug, Clone, Args)]
 pub struct CameraArgs {
@@ -106,6 +115,10 @@ pub struct CameraArgs {
     /// thread; 0: the thread count (--threads), at most 8. The same pixels.
     #[arg(long, default_value_t = 0)]
     pub devices: u32,
+    /// Exposure and white balance: metered per photo (a call's views as one session in
+    /// order, the first settled) or fixed.
+    #[arg(long, value_enum, default_value_t = ExposureArg::Auto)]
+    pub exposure: ExposureArg,
 }
 
 impl CameraArgs {
@@ -121,6 +134,10 @@ impl CameraArgs {
             filter: self.filter.into(),
             occlusion_culling: !self.no_culling,
             devices: self.devices,
+            exposure: match self.exposure {
+                ExposureArg::Auto => ExposureParams::default(),
+                ExposureArg::Fixed => ExposureParams::fixed(),
+            },
             ..CameraParams::default()
         }
     }
@@ -196,7 +213,12 @@ pub fn run(a: RenderArgs) -> Result<()> {
             );
         }
         let poses: Vec<View> = views.iter().map(|v| v.view).collect();
-        let pixels = camera.render(&poses, &conditions)?;
+        // Each tile a settled photo of its own, not one session through the building.
+        let mut pixels = camera.render_raw(&poses, &conditions)?;
+        let per = (size * size * 3) as usize;
+        for (img, v) in pixels.chunks_mut(per).zip(&poses) {
+            camera.expose(img, std::slice::from_ref(v), conditions.frame_seed)?;
+        }
         let labels: Vec<String> = views.into_iter().map(|v| v.label).collect();
         contact_sheet(&pixels, size, &labels, 8, a.scale.clamp(1, 16))
     } else {
@@ -221,7 +243,22 @@ pub fn run(a: RenderArgs) -> Result<()> {
             y,
             yaw_rad: a.yaw.to_radians(),
         };
-        let pixels = camera.render(&[view], &conditions)?;
+        let mut pixels = camera.render_raw(&[view], &conditions)?;
+        let set = camera.expose(&mut pixels, &[view], conditions.frame_seed)?[0];
+        match params.exposure.mode {
+            ControlMode::Auto => println!(
+                "exposure {:.2} ms, gain {:.2}×, white balance {:.3} {:.3} {:.3}",
+                set.exposure_ms,
+                set.gain,
+                set.white_balance[0],
+                set.white_balance[1],
+                set.white_balance[2]
+            ),
+            ControlMode::Fixed => println!(
+                "exposure fixed ({:.2} ms, gain 1×), white balance {:.3} {:.3} {:.3}",
+                set.exposure_ms, set.white_balance[0], set.white_balance[1], set.white_balance[2]
+            ),
+        }
         RgbImage {
             width: size,
             height: size,
