@@ -233,8 +233,7 @@ impl ExposureParams {
         self.mode == ControlMode::Fixed && self.white_balance == ControlMode::Fixed
     }
 
-    /// The settings of the base exposure: base time, least gain... at unit gain, no white
-    /// balance.
+    /// The settings of the base exposure: the base time at unit gain, no white balance.
     pub fn base(&self) -> PhotoExposure {
         PhotoExposure {
             exposure_ms: self.base_exposure_ms,

@@ -1,6 +1,8 @@
 //! The robot's head camera: the scene rendered headless with wgpu (Vulkan, or GL on EGL; on
 //! a machine without GPU through Mesa's lavapipe / llvmpipe), supersampled and box-filtered
-//! down to the paper's 58 × 58 RGB photos, many views per submit.
+//! down to the paper's 58 × 58 RGB photos, many views per submit, then exposed as the
+//! robot's camera would: auto exposure and auto white balance settling over one session's
+//! photos (`exposure.rs`; `[camera.exposure] mode = "fixed"` turns them off).
 //!
 //! ```no_run
 //! # use wivi_sim::camera::{Camera, CameraParams, Conditions, Light, View};
