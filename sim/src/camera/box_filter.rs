@@ -23,6 +23,11 @@ fn encode() -> &'static [u8] {
     })
 }
 
+/// The filter's table from linear light in 0–65535 to sRGB bytes, 65536 entries.
+pub fn encode_table() -> &'static [u8] {
+    encode()
+}
+
 /// The layout of views in a supersampled atlas.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct AtlasLayout {

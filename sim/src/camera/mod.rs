@@ -1,6 +1,8 @@
 //! The robot's head camera: the scene rendered headless with wgpu (Vulkan, or GL on EGL; on
 //! a machine without GPU through Mesa's lavapipe / llvmpipe), supersampled and box-filtered
-//! down to the paper's 58 × 58 RGB photos, many views per submit.
+//! down to the paper's 58 × 58 RGB photos, many views per submit, then exposed as the
+//! robot's camera would: auto exposure and auto white balance settling over one session's
+//! photos (`exposure.rs`; `[camera.exposure] mode = "fixed"` turns them off).
 //!
 //! ```no_run
 //! # use wivi_sim::camera::{Camera, CameraParams, Conditions, Light, View};
@@ -22,6 +24,7 @@ mod box_filter;
 mod conditions;
 mod designs;
 mod error;
+mod exposure;
 mod floor;
 pub mod font;
 mod furniture;
@@ -46,6 +49,7 @@ mod workers;
 
 pub use conditions::{Conditions, FurnitureMove, Light, Person, PosterChange};
 pub use error::CameraError;
+pub use exposure::{ControlMode, ExposureParams, Metering, PhotoExposure};
 pub use params::{BackendChoice, CameraParams, FilterSide, SensorNoise};
 pub use sheet::{contact_sheet, sheet_views, RgbImage, SheetView};
 
@@ -239,11 +243,27 @@ impl Camera {
         self.workers[0].renderer.capacity
     }
 
-    /// Renders `views` under `conditions`: `size_px × size_px × 3` bytes per view, RGB8
-    /// (sRGB), row-major from the top-left, view after view, on lavapipe by several devices
-    /// side by side (`CameraParams::devices`). Same scene, poses, conditions and settings
-    /// give the same bytes on the same backend, whatever the devices and threads.
+    /// Renders `views` under `conditions`, the photos of one session in the order taken:
+    /// `size_px × size_px × 3` bytes per view, RGB8 (sRGB), row-major from the top-left, view
+    /// after view, on lavapipe by several devices side by side (`CameraParams::devices`).
+    /// With auto exposure or white balance each photo starts from the settings of the one
+    /// before ([`Camera::expose`]). Same scene, poses, conditions and settings give the same
+    /// bytes on the same backend, whatever the devices and threads.
     pub fn render(
+        &mut self,
+        views: &[View],
+        conditions: &Conditions,
+    ) -> Result<Vec<u8>, CameraError> {
+        let mut pixels = self.render_raw(views, conditions)?;
+        self.expose(&mut pixels, views, conditions.frame_seed)?;
+        Ok(pixels)
+    }
+
+    /// Renders `views` under `conditions` as the sensor sees them before the camera's auto
+    /// controls: with every control fixed the photos themselves (noise included), else at the
+    /// base exposure without white balance or noise, for [`Camera::expose`] to finish. Each
+    /// view's bytes depend on it alone, not on the others of the call.
+    pub fn render_raw(
         &mut self,
         views: &[View],
         conditions: &Conditions,
@@ -284,7 +304,11 @@ impl Camera {
             1 => cap,
             _ => PIECE_VIEWS.min(cap),
         };
-        let sd = self.params.noise.read_noise_dn;
+        // With auto controls the noise comes after the gain (`expose`).
+        let sd = match self.params.exposure.is_fixed() {
+            true => self.params.noise.read_noise_dn,
+            false => 0.0,
+        };
         render_pieces(
             &mut self.workers,
             &setups,
@@ -295,6 +319,54 @@ impl Camera {
             &|img, rng| add_noise(sd, img, rng),
         )?;
         Ok(out)
+    }
+
+    /// Finishes the raw photos `pixels` of `views` (from [`Camera::render_raw`]), one
+    /// session's in the order taken, with `frame_seed` the conditions' seed: meters each, runs
+    /// auto exposure and white balance over them in order (the first settled on its own
+    /// metering), applies each photo's gains and then its read noise, times its analogue gain.
+    /// Nothing to do when every control is fixed. Returns each photo's settings.
+    pub fn expose(
+        &self,
+        pixels: &mut [u8],
+        views: &[View],
+        frame_seed: u64,
+    ) -> Result<Vec<PhotoExposure>, CameraError> {
+        let size = self.params.size_px as usize;
+        let per_view = size * size * 3;
+        if pixels.len() != views.len() * per_view {
+            return Err(CameraError::Param {
+                field: "pixels",
+                message: format!(
+                    "hold {} bytes, {} views need {}",
+                    pixels.len(),
+                    views.len(),
+                    views.len() * per_view
+                ),
+            });
+        }
+        let p = &self.params;
+        if p.exposure.is_fixed() {
+            return Ok(vec![p.exposure.base(); views.len()]);
+        }
+        let threads = wivi_localizer::threads::thread_count();
+        let mut meters = vec![Metering { rgb: [0.0; 3] }; views.len()];
+        for_each_view(threads, pixels, per_view, &mut meters, &|img, _, m| {
+            *m = exposure::meter(img)
+        });
+        let mut settings = p.exposure.settle(&meters, p.exposure_ev);
+        let auto = p.exposure.mode == ControlMode::Auto;
+        for_each_view(threads, pixels, per_view, &mut settings, &|img, i, s| {
+            let (mut rng, jitter_ev) = self.view_rng(&views[i], frame_seed);
+            // A fixed exposure's compensation and jitter were rendered in (`setup`).
+            let e = match auto {
+                true => s.exposure_ms * s.gain / p.exposure.base_exposure_ms * 2f32.powf(jitter_ev),
+                false => 1.0,
+            };
+            exposure::apply_gains(img, s.white_balance.map(|w| w * e));
+            add_noise(p.noise.read_noise_dn * s.gain, img, &mut rng);
+        });
+        Ok(settings)
     }
 
     /// Rebuilds what the day's changes touch: moved furniture, changed posters, people.
@@ -337,12 +409,12 @@ impl Camera {
         }
     }
 
-    /// The uniform and frustum of one view, and the generator of its sensor noise.
-    fn setup(&self, v: &View, c: &Conditions) -> (ViewSetup, ChaCha8Rng) {
+    /// The generator of one view's sensor noise, after its exposure jitter (in EV) was drawn.
+    fn view_rng(&self, v: &View, frame_seed: u64) -> (ChaCha8Rng, f32) {
         let p = &self.params;
         let seed = [
             p.noise.seed,
-            c.frame_seed,
+            frame_seed,
             v.x.to_bits() as u64,
             v.y.to_bits() as u64,
             v.yaw_rad.to_bits() as u64,
@@ -354,6 +426,18 @@ impl Camera {
             Normal::new(0.0, p.noise.exposure_jitter_ev).map_or(0.0, |n| n.sample(&mut rng))
         } else {
             0.0
+        };
+        (rng, jitter_ev)
+    }
+
+    /// The uniform and frustum of one view, and the generator of its sensor noise.
+    fn setup(&self, v: &View, c: &Conditions) -> (ViewSetup, ChaCha8Rng) {
+        let p = &self.params;
+        let (rng, jitter_ev) = self.view_rng(v, c.frame_seed);
+        // Auto exposure renders at the base exposure and scales after metering (`expose`).
+        let gain = match p.exposure.mode {
+            ControlMode::Fixed => 2f32.powf(p.exposure_ev + jitter_ev),
+            ControlMode::Auto => 1.0,
         };
         let tilt = p.tilt_deg.to_radians();
         let eye = [v.x, v.y, p.height_m];
@@ -375,7 +459,7 @@ impl Camera {
         };
         let uniform = ViewUniform {
             view_proj,
-            eye: [eye[0], eye[1], eye[2], 2f32.powf(p.exposure_ev + jitter_ev)],
+            eye: [eye[0], eye[1], eye[2], gain],
             light: [
                 light.artificial(),
                 light.daylight(),
@@ -410,6 +494,40 @@ const PIECE_VIEWS: usize = 16;
 /// The change in force for poster `id`: the last of `changes` naming it.
 fn effective_change(changes: &[PosterChange], id: &str) -> Option<PosterChange> {
     changes.iter().rev().find(|ch| ch.id == id).cloned()
+}
+
+/// Calls `f(image, index, item)` for each view's `per_view` bytes of `pixels` with its item of
+/// `items`, on up to `threads` threads for calls of many views (each view on its own: the
+/// result does not depend on the thread count).
+fn for_each_view<T: Send>(
+    threads: usize,
+    pixels: &mut [u8],
+    per_view: usize,
+    items: &mut [T],
+    f: &(dyn Fn(&mut [u8], usize, &mut T) + Sync),
+) {
+    let n = items.len();
+    // Below some 64 views a thread costs more than it saves (about 10 µs a view).
+    let threads = threads.clamp(1, 8).min(n / 32).max(1);
+    let per_thread = n.div_ceil(threads).max(1);
+    let part = |t: usize, px: &mut [u8], it: &mut [T]| {
+        for (k, (img, item)) in px.chunks_mut(per_view).zip(it.iter_mut()).enumerate() {
+            f(img, t * per_thread + k, item);
+        }
+    };
+    if threads == 1 {
+        part(0, pixels, items);
+        return;
+    }
+    std::thread::scope(|scope| {
+        for (t, (px, it)) in pixels
+            .chunks_mut(per_thread * per_view)
+            .zip(items.chunks_mut(per_thread))
+            .enumerate()
+        {
+            scope.spawn(move || part(t, px, it));
+        }
+    });
 }
 
 /// Adds Gaussian read noise of `sd` DN (none when 0) to `img` from `rng`.
