@@ -71,11 +71,20 @@ pub struct ExposureParams {
     /// (AEC update frequency 2): `(1/2)^(1/3) = e^(−1/4.3)` per frame.
     #[serde(default = "default_time_constant")]
     pub time_constant_frames: f32,
-    /// Camera frames that see a photo's view before it is taken (after the head or base
-    /// stopped turning). Default 8: the shortest wait in the default sessions, a request's
-    /// photo 0.27 s after a quarter turn (session.rs) at 30 frames/s.
+    /// Camera frames between two photos of a session when their times are not known (a
+    /// contact sheet, `Camera::render`). Default 8: a request's photo is taken 0.27 s after
+    /// its quarter turn ends (session.rs), at 30 frames/s.
     #[serde(default = "default_frames_per_photo")]
     pub frames_per_photo: u32,
+    /// Frames per second the camera streams at, between photos too: a recorded session's
+    /// photos are `Δt × frame_rate_hz` frames apart ([`ExposureParams::settle_timed`]).
+    /// Default 30: the Orbbec Astra's RGB stream at 640 × 480 (Orbbec Astra datasheet).
+    #[serde(default = "default_frame_rate")]
+    pub frame_rate_hz: f32,
+}
+
+fn default_frame_rate() -> f32 {
+    30.0
 }
 
 fn default_target() -> f32 {
@@ -116,6 +125,7 @@ impl Default for ExposureParams {
             max_gain: default_max_gain(),
             time_constant_frames: default_time_constant(),
             frames_per_photo: default_frames_per_photo(),
+            frame_rate_hz: default_frame_rate(),
         }
     }
 }
@@ -267,14 +277,47 @@ impl ExposureParams {
     /// [`Self::lag_per_photo`] of the way from the previous one to its own metered one.
     /// `compensation_ev` scales the target (exposure compensation).
     pub fn settle(&self, meters: &[Metering], compensation_ev: f32) -> Vec<PhotoExposure> {
-        let lag = self.lag_per_photo();
+        self.settle_after(meters, None, compensation_ev)
+    }
+
+    /// [`Self::settle`] for photos taken at `times_s` (seconds, one per photo, in order):
+    /// between two photos the camera streams `Δt × frame_rate_hz` frames, and each moves the
+    /// setting toward the later photo's metering (the views during a turn between them are
+    /// taken as the earlier view: an upper bound of the lag). A survey point's photos 10 s
+    /// apart, or a request's 2–3 s apart (its quarter turns), arrive settled; photos taken
+    /// a few frames apart do not.
+    pub fn settle_timed(
+        &self,
+        meters: &[Metering],
+        times_s: &[f64],
+        compensation_ev: f32,
+    ) -> Vec<PhotoExposure> {
+        self.settle_after(meters, Some(times_s), compensation_ev)
+    }
+
+    fn settle_after(
+        &self,
+        meters: &[Metering],
+        times_s: Option<&[f64]>,
+        compensation_ev: f32,
+    ) -> Vec<PhotoExposure> {
+        let fixed_lag = self.lag_per_photo();
+        let lag_at = |k: usize| match times_s {
+            Some(t) if k > 0 && k < t.len() => {
+                let frames = ((t[k] - t[k - 1]).max(0.0) * self.frame_rate_hz as f64) as f32;
+                (-frames / self.time_constant_frames).exp()
+            }
+            _ => fixed_lag,
+        };
         let target = self.target_mean * 2f32.powf(compensation_ev);
         let lo = self.min_exposure_ms * self.min_gain / self.base_exposure_ms;
         let hi = self.max_exposure_ms * self.max_gain / self.base_exposure_ms;
         let mut state: Option<(f32, f32)> = None;
         meters
             .iter()
-            .map(|m| {
+            .enumerate()
+            .map(|(k, m)| {
+                let lag = lag_at(k);
                 let y = m.luminance();
                 let want_e = if y > 0.0 { target / y } else { hi }.clamp(lo, hi);
                 let want_s = illuminant_position(m);
@@ -356,6 +399,15 @@ impl ExposureParams {
                 ),
             );
         }
+        if !(within(self.frame_rate_hz, 0.0, 10_000.0) && self.frame_rate_hz > 0.0) {
+            return bad(
+                "exposure.frame_rate_hz",
+                format!(
+                    "must lie in 0–10000 frames/s (above 0), is {}",
+                    self.frame_rate_hz
+                ),
+            );
+        }
         if !(1..=100_000).contains(&self.frames_per_photo) {
             return bad(
                 "exposure.frames_per_photo",
@@ -372,6 +424,29 @@ mod tests {
 
     fn grey(y: f32) -> Metering {
         Metering { rgb: [y; 3] }
+    }
+
+    #[test]
+    fn photos_seconds_apart_arrive_settled_and_photos_frames_apart_do_not() {
+        let p = ExposureParams::default();
+        let meters = [grey(0.09), grey(0.045)];
+        let alone = p.settle(&meters[1..], 0.0)[0];
+        let e = |s: &PhotoExposure| s.exposure_ms * s.gain;
+        // A request's next photo 2 s later (a quarter turn): 60 frames, settled.
+        let later = p.settle_timed(&meters, &[100.0, 102.0], 0.0)[1];
+        assert!(
+            (e(&later) / e(&alone) - 1.0).abs() < 1e-4,
+            "{later:?} {alone:?}"
+        );
+        // 0.1 s later: 3 frames, e^(−3/4.3) ≈ 0.50 of the way still to go.
+        let soon = p.settle_timed(&meters, &[100.0, 100.1], 0.0);
+        let (from, to) = (e(&soon[0]), e(&alone));
+        let left = (to - e(&soon[1])) / (to - from);
+        assert!((left - (-3.0f32 / 4.3).exp()).abs() < 0.01, "{left}");
+        // Untimed photos are `frames_per_photo` (8) apart: e^(−8/4.3) ≈ 0.16 to go.
+        let untimed = p.settle(&meters, 0.0)[1];
+        let left = (to - e(&untimed)) / (to - from);
+        assert!((left - p.lag_per_photo()).abs() < 0.01, "{left}");
     }
 
     #[test]
@@ -530,6 +605,13 @@ mod tests {
                 ..d
             }),
             "exposure.frames_per_photo"
+        );
+        assert_eq!(
+            field(ExposureParams {
+                frame_rate_hz: f32::NAN,
+                ..d
+            }),
+            "exposure.frame_rate_hz"
         );
     }
 }

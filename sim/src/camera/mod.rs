@@ -332,6 +332,35 @@ impl Camera {
         views: &[View],
         frame_seed: u64,
     ) -> Result<Vec<PhotoExposure>, CameraError> {
+        self.expose_at(pixels, views, None, frame_seed)
+    }
+
+    /// [`Camera::expose`] for photos taken at `times_s` (seconds, one per view): auto
+    /// exposure follows the frames streamed between them
+    /// ([`ExposureParams::settle_timed`]).
+    pub fn expose_timed(
+        &self,
+        pixels: &mut [u8],
+        views: &[View],
+        times_s: &[f64],
+        frame_seed: u64,
+    ) -> Result<Vec<PhotoExposure>, CameraError> {
+        if times_s.len() != views.len() {
+            return Err(CameraError::Param {
+                field: "times_s",
+                message: format!("hold {} times for {} views", times_s.len(), views.len()),
+            });
+        }
+        self.expose_at(pixels, views, Some(times_s), frame_seed)
+    }
+
+    fn expose_at(
+        &self,
+        pixels: &mut [u8],
+        views: &[View],
+        times_s: Option<&[f64]>,
+        frame_seed: u64,
+    ) -> Result<Vec<PhotoExposure>, CameraError> {
         let size = self.params.size_px as usize;
         let per_view = size * size * 3;
         if pixels.len() != views.len() * per_view {
@@ -354,7 +383,10 @@ impl Camera {
         for_each_view(threads, pixels, per_view, &mut meters, &|img, _, m| {
             *m = exposure::meter(img)
         });
-        let mut settings = p.exposure.settle(&meters, p.exposure_ev);
+        let mut settings = match times_s {
+            Some(t) => p.exposure.settle_timed(&meters, t, p.exposure_ev),
+            None => p.exposure.settle(&meters, p.exposure_ev),
+        };
         let auto = p.exposure.mode == ControlMode::Auto;
         for_each_view(threads, pixels, per_view, &mut settings, &|img, i, s| {
             let (mut rng, jitter_ev) = self.view_rng(&views[i], frame_seed);

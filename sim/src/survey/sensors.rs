@@ -19,6 +19,8 @@ pub struct Shot {
     pub view: View,
     /// The people in view, in person order.
     pub people: Vec<camera::Person>,
+    /// When the photo is taken, in seconds of the day.
+    pub t_s: f64,
 }
 
 /// The sensors of one day.
@@ -107,6 +109,7 @@ impl DaySensors<'_> {
                         yaw_rad: yaw,
                     },
                     people,
+                    t_s: ph.t_s,
                 }
             })
             .collect()
@@ -161,8 +164,9 @@ pub fn render_shots(
     let mut from = 0;
     for session in sessions {
         let views: Vec<View> = session.iter().map(|s| s.view).collect();
+        let times: Vec<f64> = session.iter().map(|s| s.t_s).collect();
         let to = from + session.len() * per;
-        camera.expose(&mut out[from..to], &views, sensors.frame_seed)?;
+        camera.expose_timed(&mut out[from..to], &views, &times, sensors.frame_seed)?;
         from = to;
     }
     Ok(out)
