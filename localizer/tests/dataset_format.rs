@@ -289,3 +289,112 @@ fn a_fake_reading_in_place_of_not_heard_is_refused() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_record_file_outside_the_dataset_or_not_a_regular_file_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    // A well-formed RSSI file outside the dataset: only the path check refuses it.
+    let outside = tmp.path().join("x.i16");
+    fs::write(&outside, [0x9c, 0xff].repeat(12 * 5)).unwrap();
+    let cases = [
+        (
+            "rssi_file",
+            "/dev/zero".to_string(),
+            "it is empty, absolute or steps out with \"..\"",
+        ),
+        (
+            "rssi_file",
+            "../x.i16".into(),
+            "it is empty, absolute or steps out with \"..\"",
+        ),
+        (
+            "rssi_file",
+            outside.display().to_string(),
+            "it is empty, absolute or steps out with \"..\"",
+        ),
+        (
+            "rssi_file",
+            "rssi/./000001.i16".into(),
+            "it is empty, absolute or steps out with \"..\"",
+        ),
+        (
+            "rssi_file",
+            "rssi".into(),
+            "it is a directory, not a regular file",
+        ),
+        (
+            "rssi_file",
+            "rssi/fifo".into(),
+            "it is a FIFO, not a regular file",
+        ),
+        (
+            "rssi_file",
+            "rssi/link".into(),
+            "it is a link that leads out of the directory",
+        ),
+        (
+            "rssi_file",
+            "rssi/zero".into(),
+            "it is a link that leads out of the directory",
+        ),
+        (
+            "image_file",
+            "/etc/hostname".into(),
+            "it is empty, absolute or steps out with \"..\"",
+        ),
+        (
+            "image_file",
+            "images/fifo".into(),
+            "it is a FIFO, not a regular file",
+        ),
+    ];
+    // Each read runs in a thread: a FIFO or `/dev/zero` opened would hang it.
+    for (i, (field, target, why)) in cases.iter().enumerate() {
+        let case = tmp.path().join(format!("case{i}"));
+        fs::create_dir(&case).unwrap();
+        let dir = case.join("d");
+        sample(&dir);
+        // Special files inside the dataset directory.
+        for fifo in ["rssi/fifo", "images/fifo"] {
+            let made = std::process::Command::new("mkfifo")
+                .arg(dir.join(fifo))
+                .status()
+                .unwrap();
+            assert!(made.success(), "mkfifo {fifo}");
+        }
+        std::os::unix::fs::symlink(&outside, dir.join("rssi/link")).unwrap();
+        std::os::unix::fs::symlink("/dev/zero", dir.join("rssi/zero")).unwrap();
+        let list = dir.join("records.json");
+        edit_json(&list, |v| v[1][*field] = target.as_str().into());
+        let (send, receive) = std::sync::mpsc::channel();
+        std::thread::spawn(move || send.send(Dataset::read(&dir).map(|_| ())));
+        let msg = receive
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .unwrap_or_else(|_| panic!("reading {field} = {target:?} hung"))
+            .expect_err("read a record whose file is not in the dataset")
+            .to_string();
+        let want = format!(
+            "{}: records[1].{field}: {target:?} is not a file inside the dataset directory ({why})",
+            list.display()
+        );
+        assert_eq!(msg, want);
+    }
+}
+
+#[test]
+fn an_rssi_file_of_the_wrong_size_is_refused_before_it_is_read() {
+    // 8 GiB, sparse: reading it would take the memory; its size alone refuses it.
+    let msg = broken(|d| {
+        let f = fs::OpenOptions::new()
+            .write(true)
+            .open(d.join("rssi/000001.i16"))
+            .unwrap();
+        f.set_len(1 << 33).unwrap();
+    });
+    assert!(
+        msg.contains(
+            "000001.i16: too long: 8589934592 bytes where 12 scans × K = 5 APs × 2 bytes make 120"
+        ),
+        "{msg}"
+    );
+}

@@ -1,7 +1,9 @@
 //! Reading and validating a dataset directory.
 
 use super::*;
+use crate::paths::NotInside;
 use std::fs;
+use std::io::Read;
 use std::path::PathBuf;
 
 /// Reads and validates `dir/manifest.json` alone.
@@ -176,7 +178,7 @@ fn read_record(
     }
     finite_times(&list, &field("scan_t_s"), &e.scan_t_s)?;
 
-    let rssi_path = dir.join(&e.rssi_file);
+    let rssi_path = data_file(dir, &list, &field("rssi_file"), &e.rssi_file)?;
     let rssi = read_rssi(&rssi_path, e.scans, m)?;
 
     if e.photo_t_s.len() != e.photo_yaw_rad.len() {
@@ -214,7 +216,8 @@ fn read_record(
                     "is empty: a record with an image needs at least one photo".into(),
                 );
             }
-            Some(read_photos(&dir.join(name), spec, e.photo_yaw_rad.len())?)
+            let path = data_file(dir, &list, &field("image_file"), name)?;
+            Some(read_photos(&path, spec, e.photo_yaw_rad.len())?)
         }
     };
     Ok(Record {
@@ -227,6 +230,20 @@ fn read_record(
         photo_yaw_rad: e.photo_yaw_rad.clone(),
         photo_t_s: e.photo_t_s.clone(),
     })
+}
+
+/// `dir/rel` when `rel`, the `field` of `list`, names a regular file inside the dataset
+/// directory; a missing file passes (its reader says that it is missing).
+fn data_file(dir: &Path, list: &Path, field: &str, rel: &str) -> Result<PathBuf, DatasetError> {
+    match crate::paths::file_inside(dir, rel) {
+        Ok(path) => Ok(path),
+        Err(NotInside::Missing) if crate::paths::stays_inside(rel) => Ok(dir.join(rel)),
+        Err(why) => Err(DatasetError::new(
+            list,
+            field,
+            format!("{rel:?} is not a file inside the dataset directory ({why})"),
+        )),
+    }
 }
 
 fn finite_times(file: &Path, field: &str, t: &[f64]) -> Result<(), DatasetError> {
@@ -250,32 +267,22 @@ fn finite_times(file: &Path, field: &str, t: &[f64]) -> Result<(), DatasetError>
 }
 
 fn read_rssi(path: &Path, scans: usize, m: &Manifest) -> Result<RssiMatrix, DatasetError> {
-    let bytes = fs::read(path)
-        .map_err(|e| DatasetError::new(path, "", format!("cannot read the RSSI file ({e})")))?;
+    let cannot =
+        |e: std::io::Error| DatasetError::new(path, "", format!("cannot read the RSSI file ({e})"));
+    // The size is checked before reading, so that a huge file is refused, not loaded.
+    let len = fs::metadata(path).map_err(cannot)?.len();
     let k = m.k();
-    let want = scans * k * 2;
-    if bytes.len() != want && scans > 0 && bytes.len() % (scans * 2) == 0 {
-        return Err(DatasetError::new(
-            path,
-            "",
-            format!(
-                "K mismatch: {} bytes hold {scans} scans of {} APs, where the manifest lists K = {k}",
-                bytes.len(),
-                bytes.len() / (scans * 2)
-            ),
-        ));
-    }
+    let want = check_rssi_size(path, len, scans, k)?;
+    let mut bytes = Vec::with_capacity(want);
+    fs::File::open(path)
+        .and_then(|f| f.take(want as u64).read_to_end(&mut bytes))
+        .map_err(cannot)?;
     if bytes.len() != want {
-        let what = if bytes.len() < want {
-            "truncated"
-        } else {
-            "too long"
-        };
         return Err(DatasetError::new(
             path,
             "",
             format!(
-                "{what}: {} bytes where {scans} scans × K = {k} APs × 2 bytes make {want}",
+                "changed while read: {} bytes where {want} were there",
                 bytes.len()
             ),
         ));
@@ -302,6 +309,42 @@ fn read_rssi(path: &Path, scans: usize, m: &Manifest) -> Result<RssiMatrix, Data
         k,
         values,
     })
+}
+
+/// Refuses an RSSI file of `len` bytes that does not hold `scans` × `k` int16 values; returns
+/// their byte count.
+fn check_rssi_size(path: &Path, len: u64, scans: usize, k: usize) -> Result<usize, DatasetError> {
+    let Some(want) = scans.checked_mul(k).and_then(|n| n.checked_mul(2)) else {
+        return Err(DatasetError::new(
+            path,
+            "",
+            format!("{scans} scans × K = {k} APs is more than any file holds"),
+        ));
+    };
+    let row = (scans * 2) as u64;
+    if len != want as u64 && scans > 0 && len.is_multiple_of(row) {
+        return Err(DatasetError::new(
+            path,
+            "",
+            format!(
+                "K mismatch: {len} bytes hold {scans} scans of {} APs, where the manifest lists K = {k}",
+                len / row
+            ),
+        ));
+    }
+    if len != want as u64 {
+        let what = if len < want as u64 {
+            "truncated"
+        } else {
+            "too long"
+        };
+        return Err(DatasetError::new(
+            path,
+            "",
+            format!("{what}: {len} bytes where {scans} scans × K = {k} APs × 2 bytes make {want}"),
+        ));
+    }
+    Ok(want)
 }
 
 fn read_photos(path: &PathBuf, spec: ImageSpec, count: usize) -> Result<Photos, DatasetError> {

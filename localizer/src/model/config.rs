@@ -273,7 +273,8 @@ impl ModelConfig {
                     format!("must be a positive number, is {t}"),
                 );
             }
-            if n.file.is_empty() || n.file.contains('/') || n.file.contains("..") {
+            // A bare file name: the model directory has no subdirectories.
+            if n.file.contains('/') || !crate::paths::stays_inside(&n.file) {
                 return err(
                     &format!("{field}.file"),
                     format!("\"{}\" is not a file name in the model directory", n.file),

@@ -24,6 +24,7 @@ use crate::dataset::{Manifest, Record};
 use crate::io::write_atomic;
 use crate::likelihood::Likelihoods;
 use crate::nets::{LeNet, NetKind};
+use crate::paths::NotInside;
 use candle_core::Tensor;
 use std::path::{Path, PathBuf};
 
@@ -142,9 +143,25 @@ impl Model {
         let networks = config
             .networks
             .iter()
-            .map(|entry| {
+            .enumerate()
+            .map(|(i, entry)| {
+                let file = match crate::paths::file_inside(dir, &entry.file) {
+                    Ok(file) => file,
+                    // weights::load says that the file is missing.
+                    Err(NotInside::Missing) => dir.join(&entry.file),
+                    Err(why) => {
+                        return Err(ModelError::new(
+                            &path,
+                            format!("networks[{i}].file"),
+                            format!(
+                                "\"{}\" is not a file inside the model directory ({why})",
+                                entry.file
+                            ),
+                        ))
+                    }
+                };
                 let (net, tensors) = weights::load(
-                    &dir.join(&entry.file),
+                    &file,
                     entry.name.in_channels(photos),
                     config.input_side,
                     config.n_cells,
