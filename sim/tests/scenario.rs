@@ -125,6 +125,34 @@ fn bad_scenarios_name_the_file_and_the_field() {
             "bad.toml: days[1].name: day \"day0\" is listed twice",
         ),
         (
+            q.replacen("name = \"quick\"", "name = \"../../escape\"", 1),
+            "bad.toml: name: \"../../escape\" is not a plain name (letters, digits, \"-\", \"_\", \".\", not starting with \".\"; it names a directory)",
+        ),
+        (
+            q.replacen("name = \"quick\"", "name = \"/tmp/escape\"", 1),
+            "bad.toml: name: \"/tmp/escape\" is not a plain name",
+        ),
+        (
+            q.replacen("name = \"quick\"", "name = \"..\"", 1),
+            "bad.toml: name: \"..\" is not a plain name",
+        ),
+        (
+            q.replacen("name = \"quick\"", &format!("name = \"{}\"", "q".repeat(101)), 1),
+            "bad.toml: name: is 101 characters long, more than 100 (it names a directory)",
+        ),
+        (
+            q.replace("name = \"day90\"", "name = \"../../../dayescape\""),
+            "bad.toml: days[1].name: \"../../../dayescape\" is not a plain name (letters, digits, \"-\", \"_\", \".\", not starting with \".\"; it names a directory)",
+        ),
+        (
+            q.replace("name = \"day90\"", "name = \".day90\""),
+            "bad.toml: days[1].name: \".day90\" is not a plain name",
+        ),
+        (
+            q.replace("name = \"day90\"", "name = \"day 90\""),
+            "bad.toml: days[1].name: \"day 90\" is not a plain name",
+        ),
+        (
             q.replace("day = \"day0\"", "day = \"day1\""),
             "bad.toml: survey.day: has no day \"day1\" (days: day0, day90)",
         ),

@@ -188,3 +188,54 @@ fn bad_scenarios_and_days_get_one_line_naming_the_file() {
         "{line}"
     );
 }
+
+#[test]
+fn run_refuses_scenario_and_day_names_that_would_leave_the_run_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let small = small_scenario(tmp.path());
+    let text = std::fs::read_to_string(&small).unwrap();
+    // `work/` is the current directory; `runs/NAME-SEED` and `OUT/test/DAY` climb from there.
+    let work = tmp.path().join("work");
+    std::fs::create_dir(&work).unwrap();
+    for (from, to, field) in [
+        ("name = \"quick\"", "name = \"../../escape\"", "name"),
+        ("name = \"quick\"", "name = \"/tmp/wivi-escape\"", "name"),
+        (
+            "name = \"day90\"",
+            "name = \"../../../dayescape\"",
+            "days[1].name",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let bad = tmp.path().join("bad.toml");
+        std::fs::write(&bad, text.replacen(from, to, 1)).unwrap();
+        for out in [None, Some(work.join("out"))] {
+            let mut cmd = wivi();
+            cmd.current_dir(&work)
+                .args(["run", "--quiet", "--scenario"])
+                .arg(&bad);
+            if let Some(out) = &out {
+                cmd.arg("--out").arg(out);
+            }
+            let line = one_line_error(&cmd.output().unwrap());
+            let name = to.trim_start_matches("name = ");
+            assert!(
+                line.contains(&format!("bad.toml: {field}: {name} is not a plain name")),
+                "{line}"
+            );
+            // Nothing written: not in the work directory (`runs/`, `OUT`), not beside it
+            // (where `../../escape` and `../../../dayescape` lead), not in /tmp.
+            let entries = |d: &Path| -> Vec<String> {
+                std::fs::read_dir(d)
+                    .unwrap()
+                    .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+                    .collect()
+            };
+            assert!(entries(&work).is_empty(), "{:?}", entries(&work));
+            let mut beside = entries(tmp.path());
+            beside.sort();
+            assert_eq!(beside, ["bad.toml", "small.toml", "work"]);
+            assert!(!Path::new("/tmp/wivi-escape-20240917").exists());
+        }
+    }
+}

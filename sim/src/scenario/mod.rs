@@ -4,12 +4,14 @@
 
 mod day;
 mod error;
+mod name;
 mod protocol;
 mod seeds;
 mod training;
 
 pub use day::{parse_clock, Changes, Day, RandomAps, DAY_S};
 pub use error::ScenarioError;
+pub use name::{is_plain_name, MAX_NAME_CHARS};
 pub use protocol::{SurveySettings, TestSettings};
 pub use seeds::{SeedSpec, Seeds};
 pub use training::{PairCount, TrainingSpec};
@@ -81,8 +83,8 @@ impl Scenario {
         let file: ScenarioFile =
             toml::from_str(source).map_err(|e| toml_error(path, source, &e))?;
         let err = |field: &str, message: String| ScenarioError::new(path, field, message);
-        if file.name.trim().is_empty() {
-            return Err(err("name", "must not be empty".into()));
+        if let Some(problem) = name::name_problem(&file.name) {
+            return Err(err("name", problem));
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let scene_path = base.join(&file.scene);
@@ -114,8 +116,8 @@ impl Scenario {
         let mut names = HashSet::new();
         for (i, d) in f.days.iter().enumerate() {
             let field = |s: &str| format!("days[{i}].{s}");
-            if d.name.trim().is_empty() {
-                return Err(self.err(field("name"), "must not be empty"));
+            if let Some(problem) = name::name_problem(&d.name) {
+                return Err(self.err(field("name"), problem));
             }
             if !names.insert(d.name.as_str()) {
                 return Err(self.err(field("name"), format!("day \"{}\" is listed twice", d.name)));
