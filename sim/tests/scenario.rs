@@ -105,6 +105,10 @@ fn bad_scenarios_name_the_file_and_the_field() {
             "bad.toml: robot.pose_noise_m: must be a number ≥ 0, is -0.03",
         ),
         (
+            q.replace("pose_noise_m = 0.03", "pose_noise_m = 1e6"),
+            "bad.toml: robot.pose_noise_m: must be at most 5, is 1000000",
+        ),
+        (
             q.replace("remove = \"AP-07\"", "remove = \"AP-99\""),
             "bad.toml: days[1].changes.aps[0].remove: no AP has id \"AP-99\"",
         ),

@@ -115,6 +115,13 @@ fn a_wifi_only_model_gets_the_wifi_methods_only() {
         .map(|m| m.name.as_str())
         .collect();
     assert_eq!(names, vec!["wifi", "wifi_mean"]);
+    // A k-NN floor that is not an RSSI level is refused before anything is read.
+    for bad in [f64::NAN, 5.0, -1e6] {
+        let mut a = args(tmp.path(), Some(md.clone()), qd.clone(), None);
+        a.knn_floor_dbm = bad;
+        let e = wivi::one_sentence(&evaluate_args(&a).unwrap_err());
+        assert!(e.contains("--knn-floor-dbm must be a level"), "{e}");
+    }
     // Asking for a visual method with it is refused in one sentence.
     let mut a = args(tmp.path(), Some(md), qd.clone(), None);
     a.methods = vec!["double_layer".into()];

@@ -128,6 +128,21 @@ impl RobotParams {
         }
         non_negative("pose_noise_m", self.pose_noise_m)?;
         non_negative("pose_noise_deg", self.pose_noise_deg)?;
+        // The recorded pose is the ground truth every figure is measured against: an error
+        // beyond a few metres (survey points are 1–3 m apart) or a quarter turn no longer
+        // says where the robot was (TIAGo's LiDAR localization: centimetres, Kümmerle et al.
+        // 2009).
+        for (field, v, most) in [
+            ("pose_noise_m", self.pose_noise_m, 5.0),
+            ("pose_noise_deg", self.pose_noise_deg, 90.0),
+        ] {
+            if v > most {
+                return Err(ParamError {
+                    field: field.into(),
+                    message: format!("must be at most {most}, is {v}"),
+                });
+            }
+        }
         self.wifi.check().map_err(|e| ParamError {
             field: format!("wifi.{}", e.field),
             message: e.message,

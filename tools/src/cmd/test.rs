@@ -68,6 +68,13 @@ pub struct TestOutcome {
 
 /// Evaluates the methods `args` asks for and writes the report files.
 pub fn evaluate_args(args: &TestArgs) -> Result<TestOutcome> {
+    // An RSSI level a card could report for an AP it does not hear: cards report −100 dBm
+    // or so at sensitivity, the UJI README's k-NN uses −105; NaN would make every distance
+    // NaN and k-NN pick cells at random.
+    let floor = args.knn_floor_dbm;
+    if !(floor.is_finite() && (-200.0..=0.0).contains(&floor)) {
+        anyhow::bail!("--knn-floor-dbm must be a level in -200…0 dBm, is {floor}");
+    }
     let queries = Dataset::read(&args.data)
         .with_context(|| format!("cannot read the query dataset {}", args.data.display()))?;
     let survey = match &args.survey {
