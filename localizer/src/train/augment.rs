@@ -277,17 +277,22 @@ impl View {
     fn apply(&self, ch: &mut [f32], side: usize, scratch: &mut Vec<f32>) {
         scratch.clear();
         scratch.extend_from_slice(ch);
-        let c = (side as f64 - 1.0) / 2.0;
-        let last = side as f64 - 1.0;
+        // The two source pixels and the weight of the second, per output column and row
+        // (the same for every row and column: computed once).
+        let taps = |shift: f64| -> Vec<(usize, usize, f32)> {
+            let c = (side as f64 - 1.0) / 2.0;
+            (0..side)
+                .map(|i| {
+                    let v = ((i as f64 - c - shift) / self.scale + c).clamp(0.0, side as f64 - 1.0);
+                    let i0 = v.floor() as usize;
+                    (i0, (i0 + 1).min(side - 1), (v - v.floor()) as f32)
+                })
+                .collect()
+        };
+        let (cols, rows) = (taps(self.shift_x), taps(self.shift_y));
         let at = |x: usize, y: usize| scratch[y * side + x];
-        for y in 0..side {
-            let sy = ((y as f64 - c - self.shift_y) / self.scale + c).clamp(0.0, last);
-            let (y0, fy) = (sy.floor() as usize, (sy - sy.floor()) as f32);
-            let y1 = (y0 + 1).min(side - 1);
-            for x in 0..side {
-                let sx = ((x as f64 - c - self.shift_x) / self.scale + c).clamp(0.0, last);
-                let (x0, fx) = (sx.floor() as usize, (sx - sx.floor()) as f32);
-                let x1 = (x0 + 1).min(side - 1);
+        for (y, &(y0, y1, fy)) in rows.iter().enumerate() {
+            for (x, &(x0, x1, fx)) in cols.iter().enumerate() {
                 let top = at(x0, y0) + fx * (at(x1, y0) - at(x0, y0));
                 let bottom = at(x0, y1) + fx * (at(x1, y1) - at(x0, y1));
                 ch[y * side + x] = top + fy * (bottom - top);
