@@ -116,6 +116,25 @@ fn a_saved_model_loads_and_predicts_the_same_probabilities() {
 }
 
 #[test]
+fn a_model_from_before_the_label_spread_setting_reads_as_one_hot_training() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("model");
+    let mut model = saved(&dir);
+    let path = dir.join("model.json");
+    let json = fs::read_to_string(&path).unwrap();
+    let line = format!(
+        "\"label_spread_m\": {:?},",
+        model.config.training.label_spread_m
+    );
+    assert!(json.contains(&line), "{json}");
+    fs::write(&path, json.replace(&line, "")).unwrap();
+    let old = Model::load(&dir).unwrap();
+    assert_eq!(old.config.training.label_spread_m, 0.0);
+    model.config.training.label_spread_m = 0.0;
+    assert_eq!(old.config, model.config);
+}
+
+#[test]
 fn a_model_from_before_the_photo_order_setting_orders_photos_from_east() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("model");

@@ -540,6 +540,9 @@ fn settings_out_of_range_are_refused_before_training_naming_the_field() {
             |s| s.photo_order_from_deg = f64::NAN,
             "training.photo_order_from_deg",
         ),
+        (|s| s.label_spread_m = -1.0, "training.label_spread_m"),
+        (|s| s.label_spread_m = f64::NAN, "training.label_spread_m"),
+        (|s| s.label_spread_m = 50.0, "training.label_spread_m"),
     ] {
         let mut s = quick(true);
         edit(&mut s);

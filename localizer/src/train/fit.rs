@@ -185,6 +185,44 @@ fn score(logits: &Tensor, y: &Tensor) -> candle_core::Result<(f64, usize)> {
     Ok((loss * n as f64, right_answers(logits, y)?))
 }
 
+/// The soft training targets of [`TrainSettings::label_spread_m`] `spread_m` over `cells`,
+/// one row per surveyed cell (N × N, rows summing to 1); `None` for σ = 0, one-hot targets.
+/// Cells of another floor or area get no share, whatever their plan distance.
+pub fn soft_targets(
+    cells: &[crate::dataset::Cell],
+    spread_m: f64,
+) -> candle_core::Result<Option<Tensor>> {
+    if spread_m <= 0.0 {
+        return Ok(None);
+    }
+    let n = cells.len();
+    let mut q = vec![0f32; n * n];
+    for (a, row) in cells.iter().zip(q.chunks_exact_mut(n)) {
+        let w: Vec<f64> = cells
+            .iter()
+            .map(|b| {
+                if a.area != b.area {
+                    return 0.0;
+                }
+                let d2 = (a.x_m - b.x_m).powi(2) + (a.y_m - b.y_m).powi(2);
+                (-d2 / (2.0 * spread_m * spread_m)).exp()
+            })
+            .collect();
+        let sum: f64 = w.iter().sum();
+        for (o, w) in row.iter_mut().zip(&w) {
+            *o = (w / sum) as f32;
+        }
+    }
+    Ok(Some(Tensor::from_vec(q, (n, n), &Device::Cpu)?))
+}
+
+/// Mean cross-entropy of `logits` against the soft targets `q` (one row per sample):
+/// −Σ_j q_j log softmax(logits)_j.
+fn soft_cross_entropy(logits: &Tensor, q: &Tensor) -> candle_core::Result<Tensor> {
+    let log_p = candle_nn::ops::log_softmax(logits, 1)?;
+    (log_p * q)?.sum(1)?.neg()?.mean_all()
+}
+
 /// Validation figures of one epoch.
 #[derive(Debug, Clone, Copy)]
 struct Validation {
@@ -314,6 +352,7 @@ pub fn fit(
         Vec::new()
     };
     let mut keys = Vec::with_capacity(batch_size);
+    let targets = soft_targets(&c.cells, settings.label_spread_m)?;
     let warmup_steps = settings.warmup_epochs * train.len().div_ceil(batch_size);
     let mut step = 0usize;
     for epoch in 1..=settings.epochs {
@@ -342,7 +381,10 @@ pub fn fit(
             let (x, y) = td.batch(&mut input, kind, &samples, &keys)?;
             input_s += made.elapsed().as_secs_f64();
             let logits = network.net.forward(&x)?;
-            let l = candle_nn::loss::cross_entropy(&logits, &y)?;
+            let l = match &targets {
+                None => candle_nn::loss::cross_entropy(&logits, &y)?,
+                Some(q) => soft_cross_entropy(&logits, &q.index_select(&y, 0)?)?,
+            };
             opt.backward_step(&l)?;
             loss += l.to_scalar::<f32>()? as f64 * samples.len() as f64;
             right += right_answers(&logits.detach(), &y)?;
@@ -411,4 +453,60 @@ pub fn fit(
     }
     network.tensors = crate::nets::init::sorted_tensors(&vars);
     Ok((network, result))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::Cell;
+
+    fn cell(x_m: f64, y_m: f64, area: Option<&str>) -> Cell {
+        Cell {
+            id: format!("{x_m},{y_m}"),
+            x_m,
+            y_m,
+            area: area.map(str::to_string),
+        }
+    }
+
+    #[test]
+    fn soft_targets_fall_with_distance_and_stay_on_the_floor() {
+        let cells = [
+            cell(0.0, 0.0, Some("3")),
+            cell(1.5, 0.0, Some("3")),
+            cell(6.0, 0.0, Some("3")),
+            cell(0.0, 0.0, Some("5")),
+        ];
+        assert!(soft_targets(&cells, 0.0).unwrap().is_none());
+        let q = soft_targets(&cells, 1.5)
+            .unwrap()
+            .unwrap()
+            .to_vec2::<f32>()
+            .unwrap();
+        for row in &q {
+            assert!((row.iter().sum::<f32>() - 1.0).abs() < 1e-6, "{row:?}");
+        }
+        // From cell 0: itself, then 1.5 m away (e^-0.5 of it), then 6 m (e^-8), never the
+        // other floor's cell at the same plan position.
+        assert!(q[0][0] > q[0][1] && q[0][1] > q[0][2] && q[0][2] > 0.0);
+        assert!((q[0][1] / q[0][0] - (-0.5f32).exp()).abs() < 1e-5);
+        assert_eq!(q[0][3], 0.0);
+        assert_eq!(q[3], vec![0.0, 0.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn soft_cross_entropy_with_one_hot_targets_is_the_cross_entropy() {
+        let logits = Tensor::new(&[[2.0f32, -1.0, 0.5], [0.1, 0.2, 3.0]], &Device::Cpu).unwrap();
+        let y = Tensor::new(&[0u32, 2], &Device::Cpu).unwrap();
+        let eye = Tensor::eye(3, DType::F32, &Device::Cpu).unwrap();
+        let soft = soft_cross_entropy(&logits, &eye.index_select(&y, 0).unwrap())
+            .unwrap()
+            .to_scalar::<f32>()
+            .unwrap();
+        let hard = candle_nn::loss::cross_entropy(&logits, &y)
+            .unwrap()
+            .to_scalar::<f32>()
+            .unwrap();
+        assert!((soft - hard).abs() < 1e-6, "{soft} vs {hard}");
+    }
 }

@@ -259,6 +259,8 @@ pub struct RecipeOverrides {
     pub viewpoint_m: Option<f64>,
     /// [`super::TrainSettings::photo_order_from_deg`].
     pub photo_order_from_deg: Option<f64>,
+    /// [`super::TrainSettings::label_spread_m`].
+    pub label_spread_m: Option<f64>,
 }
 
 impl RecipeOverrides {
@@ -274,6 +276,7 @@ impl RecipeOverrides {
         set(&mut s.calibrate, self.calibrate);
         set(&mut s.warmup_epochs, self.warmup_epochs);
         set(&mut s.photo_order_from_deg, self.photo_order_from_deg);
+        set(&mut s.label_spread_m, self.label_spread_m);
         let (w, p) = (&mut s.wifi_augment, &mut s.photo_augment);
         set(&mut w.ap_vanish_max, self.ap_vanish_max);
         set(&mut w.ap_offset_db, self.ap_offset_db);

@@ -20,6 +20,11 @@ pub const DEFAULT_MAX_APS: usize = 58;
 /// The robust recipe's [`TrainSettings::photo_order_from_deg`]: halfway between the floor
 /// plan's axes.
 pub const PHOTO_ORDER_FROM_DEG: f64 = -45.0;
+/// The robust recipe's [`TrainSettings::label_spread_m`], in metres.
+pub const LABEL_SPREAD_M: f64 = 0.0;
+/// Largest [`TrainSettings::label_spread_m`], in metres: beyond a building's corridor width
+/// the targets no longer say where the sample was.
+pub const MAX_LABEL_SPREAD_M: f64 = 10.0;
 
 /// How to train a model from a survey dataset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,6 +85,15 @@ pub struct TrainSettings {
     /// from before it existed: 0°.
     #[serde(default)]
     pub photo_order_from_deg: f64,
+    /// Spread of the training targets over the floor, in metres: 0 trains on the surveyed
+    /// cell alone (one-hot cross-entropy, the paper); σ > 0 gives every cell of the same
+    /// floor or area a target share ∝ exp(−d² / 2σ²), d its distance from the surveyed cell
+    /// (soft labels for ordered classes: Díaz & Marathe, "Soft labels for ordinal
+    /// regression", CVPR 2019). The cells are places on a floor, so a near miss is a smaller
+    /// error than a far one, and a place between surveyed points (most test positions) looks
+    /// like its neighbours. Absent in models from before it existed: 0.
+    #[serde(default)]
+    pub label_spread_m: f64,
     /// Side of the network inputs, in pixels; `None`: the photos' side, or for a WiFi-only
     /// model K (at least 16, the smallest side LeNet takes).
     pub input_side: Option<usize>,
@@ -105,6 +119,7 @@ impl TrainSettings {
                 wifi_augment: WifiAugment::NONE,
                 photo_augment: PhotoAugment::NONE,
                 photo_order_from_deg: 0.0,
+                label_spread_m: 0.0,
                 ..TrainSettings::default()
             },
         }
@@ -152,6 +167,13 @@ impl TrainSettings {
             return bad(
                 "photo_order_from_deg",
                 format!("must be a heading in [-360, 360] degrees, is {from}"),
+            );
+        }
+        let spread = self.label_spread_m;
+        if !(spread.is_finite() && (0.0..=MAX_LABEL_SPREAD_M).contains(&spread)) {
+            return bad(
+                "label_spread_m",
+                format!("must be a distance in [0, {MAX_LABEL_SPREAD_M}] metres, is {spread}"),
             );
         }
         if !self.features.floor_dbm.is_finite() {
@@ -222,6 +244,7 @@ impl Default for TrainSettings {
             scans_per_query: DEFAULT_SCANS_PER_QUERY,
             photos_per_query: DEFAULT_PHOTOS_PER_QUERY,
             photo_order_from_deg: PHOTO_ORDER_FROM_DEG,
+            label_spread_m: LABEL_SPREAD_M,
             input_side: None,
             features: FeatureSettings::default(),
             threads: None,

@@ -67,6 +67,8 @@ pub struct TrainingSpec {
     pub blur_px: Option<f64>,
     /// Heading in degrees from which a query's photos are ordered for the networks.
     pub photo_order_from_deg: Option<f64>,
+    /// Spread of the training targets over the floor, metres (0: the surveyed cell only).
+    pub label_spread_m: Option<f64>,
     /// Largest displacement from the surveyed spot a training photo is warped for, metres.
     pub viewpoint_m: Option<f64>,
     /// Most APs the model keeps.
@@ -178,6 +180,7 @@ impl TrainingSpec {
             blur_px: self.blur_px,
             photo_order_from_deg: self.photo_order_from_deg,
             viewpoint_m: self.viewpoint_m,
+            label_spread_m: self.label_spread_m,
         }
         .apply(&mut s);
         s.features.floor_dbm = self.floor_dbm.unwrap_or(s.features.floor_dbm);
@@ -257,6 +260,7 @@ mod tests {
             field("photo_order_from_deg = 400.0"),
             "photo_order_from_deg"
         );
+        assert_eq!(field("label_spread_m = -1.0"), "label_spread_m");
         assert!(toml::from_str::<TrainingSpec>("epoch = 3").is_err());
     }
 

@@ -137,6 +137,10 @@ pub struct TrainArgs {
     /// order for the networks [default: robust -45, halfway between the axes; paper 0].
     #[arg(long, allow_hyphen_values = true)]
     pub photo_order_from_deg: Option<f64>,
+    /// Spread of the training targets over the floor, metres: each cell of the sample's
+    /// floor gets a share ∝ exp(-d²/2σ²) [default: robust 0, paper 0 (the surveyed cell only)].
+    #[arg(long)]
+    pub label_spread_m: Option<f64>,
     /// Largest displacement of the robot from its surveyed spot that a training photo is
     /// warped for, metres [default: robust 0, paper 0].
     #[arg(long)]
@@ -248,6 +252,7 @@ impl TrainArgs {
             blur_px: self.blur_px,
             photo_order_from_deg: self.photo_order_from_deg,
             viewpoint_m: self.viewpoint_m,
+            label_spread_m: self.label_spread_m,
         }
         .apply(&mut s);
         s
