@@ -398,3 +398,119 @@ fn an_rssi_file_of_the_wrong_size_is_refused_before_it_is_read() {
         "{msg}"
     );
 }
+
+#[test]
+fn absurd_coordinates_of_a_cell_or_a_pose_are_refused_naming_the_field() {
+    // 1e300 reads as a number; it made every method's RMSE `inf` or `null`.
+    let msg = broken(|d| {
+        edit_json(&d.join("manifest.json"), |v| {
+            v["cells"][1]["x_m"] = 1e300.into()
+        })
+    });
+    assert!(
+        msg.ends_with("manifest.json: cells[1].x_m: must be a coordinate within ±1e7 m, is 1e300"),
+        "{msg}"
+    );
+    let msg = broken(|d| {
+        edit_json(&d.join("records.json"), |v| {
+            v[2]["pose"]["y_m"] = (-2e7).into()
+        })
+    });
+    assert!(
+        msg.ends_with(
+            "records.json: records[2].pose.y_m: must be a coordinate within ±1e7 m, is -2e7"
+        ),
+        "{msg}"
+    );
+    // Projected coordinates (a UTM northing) are places.
+    let tmp = tempfile::tempdir().unwrap();
+    sample(tmp.path());
+    edit_json(&tmp.path().join("records.json"), |v| {
+        v[0]["pose"]["y_m"] = 4_864_900.5.into()
+    });
+    assert_eq!(
+        Dataset::read(tmp.path()).unwrap().records[0].pose.y_m,
+        4_864_900.5
+    );
+}
+
+#[test]
+fn a_survey_record_without_a_cell_is_refused_and_a_query_record_may_lack_one() {
+    // Training refused it and k-NN silently left it out: the reader refuses it for all.
+    let msg = broken(|d| {
+        edit_json(&d.join("records.json"), |v| {
+            v[1]["cell"] = serde_json::Value::Null
+        })
+    });
+    assert!(
+        msg.ends_with(
+            "records.json: records[1].cell: is null: a survey record is a surveyed point and \
+             needs its cell"
+        ),
+        "{msg}"
+    );
+    // The writer's dataset reads back the same way: refused.
+    let tmp = tempfile::tempdir().unwrap();
+    let mut m = manifest(DatasetKind::Survey, 5, false);
+    m.records = 1;
+    let mut r = record(0, 5, 12, 0);
+    r.cell = None;
+    let d = Dataset {
+        manifest: m,
+        records: vec![r],
+    };
+    d.write(&tmp.path().join("s")).unwrap();
+    assert!(Dataset::read(&tmp.path().join("s"))
+        .unwrap_err()
+        .to_string()
+        .contains("records[0].cell: is null"));
+    // A query record's cell is the nearest one "when known".
+    let q = Dataset {
+        manifest: Manifest {
+            kind: DatasetKind::Query,
+            ..d.manifest.clone()
+        },
+        records: d.records.clone(),
+    };
+    q.write(&tmp.path().join("q")).unwrap();
+    assert_eq!(Dataset::read(&tmp.path().join("q")).unwrap(), q);
+}
+
+#[test]
+fn a_photo_strip_that_is_not_8_bit_rgb_is_refused_naming_its_colour_type_and_depth() {
+    // Each one decoded and converted to RGB8 without a word before.
+    let grey = image::GrayImage::new(24, 4);
+    let rgba = image::RgbaImage::new(24, 4);
+    let rgb16 = image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::new(24, 4);
+    let cases: [(&str, Box<dyn Fn(&Path)>); 3] = [
+        (
+            "is a PNG of colour type 0 (grey), 8 bits per sample",
+            Box::new(move |p| grey.save(p).unwrap()),
+        ),
+        (
+            "is a PNG of colour type 6 (RGBA), 8 bits per sample",
+            Box::new(move |p| rgba.save(p).unwrap()),
+        ),
+        (
+            "is a PNG of colour type 2 (RGB), 16 bits per sample",
+            Box::new(move |p| rgb16.save(p).unwrap()),
+        ),
+    ];
+    for (says, save) in cases {
+        let msg = broken(|d| save(&d.join("images/000001.png")));
+        assert!(
+            msg.ends_with(&format!(
+                "images/000001.png: {says}; photo strips are 8-bit RGB (colour type 2)"
+            )),
+            "{msg}"
+        );
+    }
+    let msg =
+        broken(|d| fs::write(d.join("images/000000.png"), b"GIF89a, not a PNG at all").unwrap());
+    assert!(
+        msg.ends_with(
+            "images/000000.png: is not a PNG file (no PNG signature and header at its start)"
+        ),
+        "{msg}"
+    );
+}

@@ -493,3 +493,75 @@ fn double_layer_knn_lets_the_fingerprints_overrule_a_confidently_wrong_wifi_netw
     let x = |i: usize| e.methods[i].estimates[0].position.x_m;
     assert_eq!((x(0), x(1)), (3.0, 1.0));
 }
+
+#[test]
+fn knn_refuses_queries_of_other_cells_or_without_a_shared_ap_as_a_model_does() {
+    let survey = Dataset {
+        manifest: manifest(DatasetKind::Survey, 2),
+        records: vec![
+            record(0, 1.0, Some(1), &[[-40, -90]], 0.0),
+            record(1, 3.0, Some(3), &[[-90, -40]], 0.0),
+        ],
+    };
+    let fp = Fingerprints::new(&survey, -100.0);
+    let cells = cells();
+    let knn_err = |q: &Dataset, method: &str| {
+        evaluate(
+            EvaluationInput {
+                queries: q,
+                cells: &cells,
+                likelihoods: None,
+                fingerprints: Some(&fp),
+                photos: None,
+            },
+            &named(&[method]),
+        )
+        .map(|e| e.methods[0].summary.rmse_m)
+    };
+    assert!(knn_err(&queries(), "knn").unwrap().is_finite());
+    // The same building with its APs renamed (or another building): no AP in common, so
+    // every query looked like every fingerprint and k-NN still gave figures.
+    let mut renamed = queries();
+    renamed.manifest.aps = vec!["ap-x".into(), "ap-y".into()];
+    for method in ["knn", "knn_scans_1"] {
+        let e = knn_err(&renamed, method).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "the survey cannot be used on the query dataset: none of the dataset's K = 2 APs is \
+             among the survey's K = 2 (different building, or APs named differently)"
+        );
+    }
+    // Other cells: another survey's or another building's.
+    let mut moved = queries();
+    moved.manifest.cells[2].x_m = 7.5;
+    let e = knn_err(&moved, "knn").unwrap_err().to_string();
+    assert!(
+        e.ends_with(
+            "cell 2 is \"P2\" at (2.000, 0.000) m in the survey but \"P2\" at (7.500, 0.000) m \
+             in the dataset"
+        ),
+        "{e}"
+    );
+    let mut fewer = queries();
+    fewer.manifest.cells.truncate(4);
+    fewer.records.truncate(2);
+    let e = knn_err(&fewer, "knn").unwrap_err().to_string();
+    assert!(
+        e.ends_with(
+            "the survey has N = 5 cells and the dataset has N = 4; k-NN localizes only over \
+             the survey's cells"
+        ),
+        "{e}"
+    );
+    // A method that does not use the fingerprints is not refused for them.
+    let l: Vec<Likelihoods> = likelihoods().into_iter().take(3).collect();
+    let input = EvaluationInput {
+        queries: &renamed,
+        cells: &cells,
+        likelihoods: Some(&l),
+        fingerprints: Some(&fp),
+        photos: None,
+    };
+    assert!(evaluate(input, &named(&["wifi"])).is_ok());
+    assert!(evaluate(input, &named(&["double_layer_knn"])).is_err());
+}

@@ -372,3 +372,68 @@ fn a_visual_model_on_a_wifi_only_dataset_gives_wifi_likelihoods_only() {
     assert_probabilities(&l[0].p_w, 3);
     assert!(l[0].p_v.is_none() && l[0].p_wv.is_none());
 }
+
+#[test]
+fn model_json_numbers_out_of_range_are_refused_naming_model_json_and_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("model");
+    saved(&dir);
+    let path = dir.join("model.json");
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(json["ap_stats"]["std_db"][3].as_f64().unwrap() > 0.0);
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(Edit, &str); 9] = [
+        (
+            |v| v["ap_stats"]["std_db"][3] = (-2.0).into(),
+            "ap_stats.std_db[3]: must be a deviation in 0…100 dB, is -2",
+        ),
+        (
+            |v| v["ap_stats"]["std_db"][0] = 500.0.into(),
+            "ap_stats.std_db[0]: must be a deviation in 0…100 dB, is 500",
+        ),
+        (
+            |v| v["ap_stats"]["mean_dbm"][5] = 40.0.into(),
+            "ap_stats.mean_dbm[5]: must be a level in -200…0 dBm, is 40",
+        ),
+        (
+            |v| v["features"]["floor_dbm"] = 500.0.into(),
+            "features.floor_dbm: must be a level in -200…0 dBm, is 500",
+        ),
+        (
+            |v| v["training"]["features"]["floor_dbm"] = (-1e6).into(),
+            "training.floor_dbm: must be a level in -200…0 dBm, is -1000000",
+        ),
+        (
+            |v| v["cells"][1]["y_m"] = 1e300.into(),
+            "cells[1].y_m: must be a coordinate within ±1e7 m, is 1e300",
+        ),
+        (
+            |v| v["networks"][0]["result"]["train_accuracy"] = 2.0.into(),
+            "networks[0].result.train_accuracy: must be a share in [0, 1], is 2",
+        ),
+        (
+            |v| {
+                v["networks"][1]["result"]["calibration"] = serde_json::json!({
+                    "temperature": 0.01, "samples": 10, "nll_before": 1.0, "nll_after": 1.0,
+                    "ece_before": 0.1, "ece_after": 0.1
+                })
+            },
+            "networks[1].result.calibration.temperature: must be in 1…50, the range \
+             calibration searches, is 0.01",
+        ),
+        (
+            |v| v["training"]["learning_rate"] = 100.0.into(),
+            "training.learning_rate: must be a rate in (0, 1], is 100",
+        ),
+    ];
+    for (edit, says) in cases {
+        let mut v = json.clone();
+        edit(&mut v);
+        fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+        let e = load_err(&dir);
+        assert_eq!(e, format!("{}: {says}", path.display()));
+    }
+    fs::write(&path, serde_json::to_string_pretty(&json).unwrap()).unwrap();
+    assert!(Model::load(&dir).is_ok());
+}

@@ -75,6 +75,7 @@ fn args(root: &Path, model: Option<PathBuf>, data: PathBuf, survey: Option<PathB
         survey,
         methods: vec![],
         knn_floor_dbm: -100.0,
+        survey_as_queries: false,
     }
 }
 
@@ -134,4 +135,85 @@ fn a_wifi_only_model_gets_the_wifi_methods_only() {
     let missing = tmp.path().join("nowhere");
     let e = wivi::one_sentence(&evaluate_args(&args(tmp.path(), None, missing, None)).unwrap_err());
     assert!(e.contains("nowhere") && e.contains("query dataset"), "{e}");
+}
+
+#[test]
+fn a_survey_as_queries_or_a_query_dataset_as_survey_is_refused_naming_the_kind() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (sd, qd, md) = fixtures(tmp.path(), true);
+    // The survey given as the queries: figures on the training data, unless asked for.
+    let a = args(tmp.path(), Some(md.clone()), sd.clone(), None);
+    let e = wivi::one_sentence(&evaluate_args(&a).unwrap_err());
+    assert_eq!(
+        e,
+        format!(
+            "{}: kind: is \"survey\": wivi test localizes the records of a query dataset (kind \
+             \"query\"); give --survey-as-queries to evaluate on a survey's own records",
+            sd.join("manifest.json").display()
+        )
+    );
+    let asked = TestArgs {
+        survey_as_queries: true,
+        ..a
+    };
+    assert_eq!(evaluate_args(&asked).unwrap().metrics.n_test, 3);
+    // A query dataset given as the survey.
+    let a = args(tmp.path(), None, qd.clone(), Some(qd.clone()));
+    let e = wivi::one_sentence(&evaluate_args(&a).unwrap_err());
+    assert!(
+        e.starts_with(&format!(
+            "{}: kind: is \"query\": --survey takes a survey dataset",
+            qd.join("manifest.json").display()
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn knn_refuses_queries_of_another_building_in_the_sentence_a_model_uses() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (sd, _, md) = fixtures(tmp.path(), true);
+    // The same queries with every AP renamed: no AP in common with the survey.
+    let mut renamed = common::dataset(&query());
+    for ap in &mut renamed.manifest.aps {
+        ap.push('x');
+    }
+    let rd = tmp.path().join("renamed");
+    renamed.write(&rd).unwrap();
+    let knn = wivi::one_sentence(
+        &evaluate_args(&args(tmp.path(), None, rd.clone(), Some(sd.clone()))).unwrap_err(),
+    );
+    let model = wivi::one_sentence(
+        &evaluate_args(&args(tmp.path(), Some(md), rd.clone(), None)).unwrap_err(),
+    );
+    let what = |noun: &str| {
+        format!(
+            "cannot be used on {}: none of the dataset's K = 12 APs is among the {noun}'s K = 12 \
+             (different building, or APs named differently)",
+            rd.display()
+        )
+    };
+    assert_eq!(
+        knn,
+        format!("{}: {}", sd.join("manifest.json").display(), what("survey"))
+    );
+    assert!(model.ends_with(&what("model")), "{model}");
+    // Another building's cells.
+    let other = common::dataset(&Synth {
+        cells: 4,
+        ..query()
+    });
+    let od = tmp.path().join("other");
+    other.write(&od).unwrap();
+    let e = wivi::one_sentence(
+        &evaluate_args(&args(tmp.path(), None, od.clone(), Some(sd.clone()))).unwrap_err(),
+    );
+    assert!(
+        e.ends_with(
+            "the survey has N = 3 cells and the dataset has N = 4; k-NN localizes only over \
+             the survey's cells"
+        ),
+        "{e}"
+    );
+    assert!(!tmp.path().join("report").exists(), "a report was written");
 }

@@ -111,6 +111,37 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
         err.contains("this dataset has no photos; train a WiFi-only model (--wifi-only)"),
         "{err}"
     );
+    // A query dataset is not trained on (a survey relabelled "query" was).
+    let queries = tmp.path().join("queries");
+    common::dataset(&Synth {
+        kind: wivi_localizer::dataset::DatasetKind::Query,
+        ..Synth::default()
+    })
+    .write(&queries)
+    .unwrap();
+    let o = wivi(
+        "1",
+        &[
+            "train",
+            "--wifi-only",
+            "--data",
+            queries.to_str().unwrap(),
+            "--out",
+            tmp.path().join("mq").to_str().unwrap(),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains(&format!(
+            "{}: kind: is \"query\": a model is trained on a survey dataset (kind \"survey\"), \
+             one record per surveyed point",
+            queries.join("manifest.json").display()
+        )),
+        "{err}"
+    );
+    assert!(!tmp.path().join("mq").join("model.json").exists());
     let o = wivi(
         "1",
         &[
@@ -134,7 +165,54 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
         (
             "--learning-rate",
             "NaN",
-            "--learning-rate must be a positive number, is NaN",
+            "--learning-rate must be a rate in (0, 1], is NaN",
+        ),
+        (
+            "--learning-rate",
+            "-1",
+            "--learning-rate must be a rate in (0, 1], is -1",
+        ),
+        (
+            "--weight-decay",
+            "NaN",
+            "--weight-decay must be a number in [0, 1], is NaN",
+        ),
+        (
+            "--floor-dbm",
+            "NaN",
+            "--floor-dbm must be a level in -200…0 dBm, is NaN",
+        ),
+        (
+            "--floor-dbm",
+            "500",
+            "--floor-dbm must be a level in -200…0 dBm, is 500",
+        ),
+        ("--max-aps", "0", "--max-aps must be at least 1"),
+        (
+            "--batch-size",
+            "100000000000",
+            "--batch-size must be at most 4096 samples (a batch is held in memory), is 100000000000",
+        ),
+        (
+            "--warmup-epochs",
+            "40",
+            "--warmup-epochs must be at most the 30 epochs, is 40",
+        ),
+        (
+            "--input-side",
+            "100000",
+            "--input-side must be 16…1024 pixels (LeNet's smallest; beyond the largest a batch of \
+             inputs takes gigabytes), is 100000",
+        ),
+        (
+            "--blur-px",
+            "1e9",
+            "--blur-px must be at most 8 pixels, is 1000000000",
+        ),
+        (
+            "--exposure-stops",
+            "1e10",
+            "--exposure-stops must be at most 4 stops, is 10000000000",
         ),
         (
             "--photo-noise",
@@ -189,6 +267,23 @@ fn a_scenario_with_a_bad_train_setting_is_refused_naming_file_and_field() {
         (
             "photo_noise = nan",
             "train.photo_noise: must be a number ≥ 0, is NaN",
+        ),
+        (
+            "floor_dbm = nan",
+            "train.floor_dbm: must be a level in -200…0 dBm, is NaN",
+        ),
+        (
+            "learning_rate = -1.0",
+            "train.learning_rate: must be a rate in (0, 1], is -1",
+        ),
+        (
+            "weight_decay = inf",
+            "train.weight_decay: must be a number in [0, 1], is inf",
+        ),
+        ("max_aps = 0", "train.max_aps: must be at least 1"),
+        (
+            "scan_noise_db = 1e6",
+            "train.scan_noise_db: must be at most 30 dB, is 1000000",
         ),
     ] {
         let path = repo

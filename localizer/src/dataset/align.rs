@@ -1,6 +1,70 @@
 //! Matching the AP columns of one dataset to another's (a model's, a survey's).
 
-use super::RssiMatrix;
+use super::{Cell, Manifest, RssiMatrix};
+
+/// Largest difference between two datasets' centres of the same cell, in metres, still
+/// counted as the same cell (positions are written with far finer resolution).
+pub const SAME_CENTRE_M: f64 = 1e-3;
+
+/// What localizes a dataset's records over its own cells and APs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reference {
+    /// A trained model (its cells and APs are its survey's).
+    Model,
+    /// A survey's fingerprints (k-NN) and photos (`visual_nn`).
+    Survey,
+}
+
+/// Why the records of a dataset with manifest `m` cannot be localized by a `reference` over
+/// `cells` with the APs `aps`, if they cannot: other cells (another building, another survey)
+/// or no AP in common. One rule, in one sentence shape, for a model and for k-NN.
+pub fn mismatch(
+    reference: Reference,
+    cells: &[Cell],
+    aps: &[String],
+    m: &Manifest,
+) -> Option<String> {
+    let (noun, has, only) = match reference {
+        Reference::Model => (
+            "model",
+            "was trained on",
+            "a model localizes only over the cells it was trained on",
+        ),
+        Reference::Survey => (
+            "survey",
+            "has",
+            "k-NN localizes only over the survey's cells",
+        ),
+    };
+    if m.cells.len() != cells.len() {
+        return Some(format!(
+            "the {noun} {has} N = {} cells and the dataset has N = {}; {only}",
+            cells.len(),
+            m.cells.len()
+        ));
+    }
+    for (i, (a, b)) in cells.iter().zip(&m.cells).enumerate() {
+        if a.id != b.id
+            || (a.x_m - b.x_m).abs() > SAME_CENTRE_M
+            || (a.y_m - b.y_m).abs() > SAME_CENTRE_M
+        {
+            return Some(format!(
+                "cell {i} is \"{}\" at ({:.3}, {:.3}) m in the {noun} but \"{}\" at \
+                 ({:.3}, {:.3}) m in the dataset",
+                a.id, a.x_m, a.y_m, b.id, b.x_m, b.y_m
+            ));
+        }
+    }
+    if column_map(&m.aps, aps).iter().all(Option::is_none) {
+        return Some(format!(
+            "none of the dataset's K = {} APs is among the {noun}'s K = {} (different \
+             building, or APs named differently)",
+            m.k(),
+            aps.len()
+        ));
+    }
+    None
+}
 
 /// For each AP of `target`, its column in `source`, or `None` when `source` never lists it.
 /// APs of `source` that `target` lacks have no column in the result: they are ignored.

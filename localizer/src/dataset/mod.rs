@@ -18,7 +18,7 @@ pub use error::DatasetError;
 pub use manifest::{
     Cell, DatasetKind, Frame, ImageSpec, Manifest, Provenance, DEFAULT_NOT_HEARD, SCHEMA_VERSION,
 };
-pub use reader::read_manifest;
+pub use reader::{cell_problem, read_manifest};
 pub use record::{Photos, Pose, Record, RecordEntry, RssiMatrix};
 pub use writer::DatasetWriter;
 
@@ -28,6 +28,26 @@ use std::path::Path;
 pub const MIN_RSSI_DBM: i16 = -150;
 /// Highest RSSI value accepted as a reading, in dBm.
 pub const MAX_RSSI_DBM: i16 = 0;
+
+/// Largest |x| or |y| of a position, in metres: 10,000 km holds any local frame and the
+/// projected coordinates datasets use (UTM northings reach 9,300 km; UJIIndoorLoc's
+/// Web-Mercator ones are about 4,865 km), while squared errors summed over millions of
+/// queries stay far from overflow and f64 keeps better than a micrometre of resolution.
+/// Beyond it a number is a mistake, not a place (1e300 made the RMSE `inf`).
+pub const MAX_COORDINATE_M: f64 = 1e7;
+
+/// Why `v` is not a coordinate in metres (not a number, or beyond ±[`MAX_COORDINATE_M`]),
+/// if it is not: one rule for cells and poses, in datasets and in models.
+pub fn coordinate_problem(v: f64) -> Option<String> {
+    if v.is_finite() && v.abs() <= MAX_COORDINATE_M {
+        return None;
+    }
+    Some(if v.is_finite() {
+        format!("must be a coordinate within ±{MAX_COORDINATE_M:e} m, is {v:e}")
+    } else {
+        format!("must be a number, is {v}")
+    })
+}
 
 /// A dataset in memory: its manifest and all its records.
 #[derive(Debug, Clone, PartialEq)]

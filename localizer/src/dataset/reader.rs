@@ -118,11 +118,10 @@ pub(super) fn validate_manifest(m: &Manifest, path: &Path) -> Result<(), Dataset
                 format!("cell id \"{}\" is used twice", c.id),
             );
         }
-        if !(c.x_m.is_finite() && c.y_m.is_finite()) {
-            return err(
-                &format!("cells[{i}]"),
-                format!("centre must be numbers, is [{}, {}]", c.x_m, c.y_m),
-            );
+        for (name, v) in [("x_m", c.x_m), ("y_m", c.y_m)] {
+            if let Some(why) = coordinate_problem(v) {
+                return err(&format!("cells[{i}].{name}"), why);
+            }
         }
     }
     if m.frame.units != "m" {
@@ -149,20 +148,15 @@ fn read_record(
             format!("is {} where the record's position is {i}", e.id),
         );
     }
-    if let Some(c) = e.cell {
-        if c >= m.cells.len() {
-            return err(
-                "cell",
-                format!("is {c}, but there are {} cells", m.cells.len()),
-            );
+    if let Some(why) = cell_problem(m.kind, e.cell, m.cells.len()) {
+        return err("cell", why);
+    }
+    for (name, v) in [("x_m", e.pose.x_m), ("y_m", e.pose.y_m)] {
+        if let Some(why) = coordinate_problem(v) {
+            return err(&format!("pose.{name}"), why);
         }
     }
-    for (name, v) in [
-        ("x_m", e.pose.x_m),
-        ("y_m", e.pose.y_m),
-        ("yaw_rad", e.pose.yaw_rad),
-        ("t_s", e.pose.t_s),
-    ] {
+    for (name, v) in [("yaw_rad", e.pose.yaw_rad), ("t_s", e.pose.t_s)] {
         if !v.is_finite() {
             return err(&format!("pose.{name}"), format!("must be a number, is {v}"));
         }
@@ -230,6 +224,20 @@ fn read_record(
         photo_yaw_rad: e.photo_yaw_rad.clone(),
         photo_t_s: e.photo_t_s.clone(),
     })
+}
+
+/// Why `cell`, the cell of a record of a `kind` dataset of `n_cells` cells, is wrong, if it
+/// is: beyond the manifest's cells, or null in a survey (a survey record is a surveyed point;
+/// training and k-NN's fingerprints need its cell). The one rule for reading, training and
+/// `wivi dataset check`.
+pub fn cell_problem(kind: DatasetKind, cell: Option<usize>, n_cells: usize) -> Option<String> {
+    match (kind, cell) {
+        (_, Some(c)) if c >= n_cells => Some(format!("is {c}, but there are {n_cells} cells")),
+        (DatasetKind::Survey, None) => {
+            Some("is null: a survey record is a surveyed point and needs its cell".into())
+        }
+        _ => None,
+    }
 }
 
 /// `dir/rel` when `rel`, the `field` of `list`, names a regular file inside the dataset
@@ -351,6 +359,7 @@ fn read_photos(path: &PathBuf, spec: ImageSpec, count: usize) -> Result<Photos, 
     if !path.exists() {
         return Err(DatasetError::new(path, "", "missing image file"));
     }
+    check_png_header(path)?;
     let img = image::open(path)
         .map_err(|e| DatasetError::new(path, "", format!("cannot decode the PNG ({e})")))?
         .into_rgb8();
@@ -384,4 +393,43 @@ fn read_photos(path: &PathBuf, spec: ImageSpec, count: usize) -> Result<Photos, 
         height: spec.height,
         pixels,
     })
+}
+
+/// Refuses a photo strip that is not an 8-bit RGB PNG (the format's): a grey, RGBA,
+/// palette or 16-bit one would be converted without a word, so its pixels would not be the
+/// camera's. Reads only the PNG signature and the IHDR chunk that must follow it.
+fn check_png_header(path: &Path) -> Result<(), DatasetError> {
+    const SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
+    let mut head = Vec::with_capacity(26);
+    fs::File::open(path)
+        .and_then(|f| f.take(26).read_to_end(&mut head))
+        .map_err(|e| DatasetError::new(path, "", format!("cannot read the PNG ({e})")))?;
+    if head.len() < 26 || &head[..8] != SIGNATURE || &head[12..16] != b"IHDR" {
+        return Err(DatasetError::new(
+            path,
+            "",
+            "is not a PNG file (no PNG signature and header at its start)",
+        ));
+    }
+    let (depth, colour) = (head[24], head[25]);
+    if (colour, depth) == (2, 8) {
+        return Ok(());
+    }
+    // PNG colour types (ISO/IEC 15948, 11.2.2).
+    let name = match colour {
+        0 => "grey",
+        2 => "RGB",
+        3 => "palette",
+        4 => "grey with alpha",
+        6 => "RGBA",
+        _ => "unknown",
+    };
+    Err(DatasetError::new(
+        path,
+        "",
+        format!(
+            "is a PNG of colour type {colour} ({name}), {depth} bits per sample; photo \
+             strips are 8-bit RGB (colour type 2)"
+        ),
+    ))
 }

@@ -84,6 +84,17 @@ pub fn evaluate(
     if methods.is_empty() {
         return err("no method to evaluate".into());
     }
+    // k-NN refuses queries of another building or survey as the model does (Model::bind).
+    let uses_fingerprints = methods
+        .iter()
+        .any(|m| matches!(m.method, Method::Knn(_) | Method::DoubleLayerKnn { .. }));
+    if let Some(fp) = input.fingerprints.filter(|_| uses_fingerprints) {
+        if let Some(why) = fp.mismatch(&q.manifest) {
+            return err(format!(
+                "the survey cannot be used on the query dataset: {why}"
+            ));
+        }
+    }
     if let Some(l) = input.likelihoods {
         if input.cells.is_empty() {
             return err("the model lists no cells".into());

@@ -42,6 +42,19 @@ use serde::{Deserialize, Serialize};
 /// (typical WiFi cards report nothing below about −100 dBm).
 pub const DEFAULT_FLOOR_DBM: f32 = -100.0;
 
+/// Lowest floor level accepted, in dBm: cards report nothing below about −100 dBm (the UJI
+/// README's k-NN uses −105); −200 leaves room for any card, and a floor far below every
+/// reading would only scale the RSSI differences (NaN or ±∞ would poison every one).
+pub const MIN_FLOOR_DBM: f64 = -200.0;
+
+/// Why `floor_dbm` cannot stand for an AP that a scan did not hear (a level in
+/// [`MIN_FLOOR_DBM`]…0 dBm; no card reads above 0 dBm), if it cannot: one rule for the
+/// networks' features, the model and k-NN.
+pub fn floor_dbm_problem(floor_dbm: f64) -> Option<String> {
+    (!(floor_dbm.is_finite() && (MIN_FLOOR_DBM..=0.0).contains(&floor_dbm)))
+        .then(|| format!("must be a level in {MIN_FLOOR_DBM}…0 dBm, is {floor_dbm}"))
+}
+
 /// Where each AP column's mean and deviation come from before centring and scaling.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -3,7 +3,7 @@
 //! value, position = mean of the k nearest fingerprints' positions.
 
 use super::Estimate;
-use crate::dataset::{align, Cell, Dataset, Record};
+use crate::dataset::{align, Cell, Dataset, Manifest, Record};
 use crate::metrics::Point;
 
 /// Which fingerprints the neighbours are taken from.
@@ -141,6 +141,13 @@ impl Fingerprints {
     /// The survey's cells.
     pub fn cells(&self) -> &[Cell] {
         &self.cells
+    }
+
+    /// Why the records of a dataset with manifest `m` cannot be located with these
+    /// fingerprints, if they cannot: other cells or no AP in common, as a model refuses them
+    /// ([`align::mismatch`]).
+    pub fn mismatch(&self, m: &Manifest) -> Option<String> {
+        align::mismatch(align::Reference::Survey, &self.cells, &self.aps, m)
     }
 
     /// Number of fingerprints in `set`.

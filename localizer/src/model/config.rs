@@ -2,10 +2,12 @@
 //! networks and how it was trained.
 
 use super::ModelError;
-use crate::dataset::{Cell, ImageSpec};
-use crate::features::{ColumnStats, FeatureSettings, Standardize};
+use crate::dataset::{coordinate_problem, Cell, ImageSpec};
+use crate::features::{
+    floor_dbm_problem, ColumnStats, FeatureSettings, Standardize, MIN_FLOOR_DBM,
+};
 use crate::nets::NetKind;
-use crate::train::calibrate::Calibration;
+use crate::train::calibrate::{Calibration, TEMPERATURE_RANGE};
 use crate::train::TrainSettings;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -16,6 +18,15 @@ pub const MODEL_SCHEMA_VERSION: u32 = 2;
 
 /// Smallest input side LeNet takes: two conv-5 + pool-2 stages leave one pixel of 16.
 pub const MIN_INPUT_SIDE: usize = 16;
+
+/// Largest input side, in pixels: a sample's WiFi planes then take 16 MB and a batch of 32
+/// about a gigabyte with LeNet's first activations (UJI's 620 BSSIDs, all kept, make 620;
+/// wivi's photos 58).
+pub const MAX_INPUT_SIDE: usize = 1024;
+
+/// Largest deviation of an AP's RSSI over the survey, in dB: half the span from the lowest
+/// floor ([`MIN_FLOOR_DBM`]) to 0 dBm, the most any values in that span can deviate.
+const MAX_STD_DB: f64 = -MIN_FLOOR_DBM / 2.0;
 
 /// The configuration of a model directory (`model.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -101,6 +112,43 @@ impl TrainResult {
     pub fn temperature(&self) -> f64 {
         self.calibration.map_or(1.0, |c| c.temperature)
     }
+
+    /// The figure that no training gives and why, if any (the report prints them): a
+    /// loss or error below 0 or not a number, an accuracy beyond [0, 1], a kept epoch
+    /// beyond those run.
+    fn problem(&self) -> Option<(&'static str, String)> {
+        let share = |v: f64| v.is_finite() && (0.0..=1.0).contains(&v);
+        let at_least_0 = |v: f64| v.is_finite() && v >= 0.0;
+        for (name, v, ok) in [
+            (
+                "train_loss",
+                Some(self.train_loss),
+                at_least_0 as fn(f64) -> bool,
+            ),
+            ("val_loss", self.val_loss, at_least_0),
+            ("val_error_m", self.val_error_m, at_least_0),
+            ("train_accuracy", Some(self.train_accuracy), share),
+            ("val_accuracy", self.val_accuracy, share),
+        ] {
+            if let Some(v) = v.filter(|&v| !ok(v)) {
+                let what = if ok == share {
+                    "a share in [0, 1]"
+                } else {
+                    "a number ≥ 0"
+                };
+                return Some((name, format!("must be {what}, is {v}")));
+            }
+        }
+        (self.best_epoch > self.epochs_run).then(|| {
+            (
+                "best_epoch",
+                format!(
+                    "is {}, beyond the {} epochs run",
+                    self.best_epoch, self.epochs_run
+                ),
+            )
+        })
+    }
 }
 
 /// Where a model's training data came from.
@@ -179,6 +227,22 @@ impl ModelConfig {
                 ),
             );
         }
+        if self.input_side > MAX_INPUT_SIDE {
+            return err(
+                "input_side",
+                format!(
+                    "is {} pixels, beyond the largest, {MAX_INPUT_SIDE}",
+                    self.input_side
+                ),
+            );
+        }
+        for (i, c) in self.cells.iter().enumerate() {
+            for (name, v) in [("x_m", c.x_m), ("y_m", c.y_m)] {
+                if let Some(why) = coordinate_problem(v) {
+                    return err(&format!("cells[{i}].{name}"), why);
+                }
+            }
+        }
         match (&self.ap_stats, self.features.standardize) {
             (None, Standardize::Survey) => {
                 return err(
@@ -205,6 +269,12 @@ impl ModelConfig {
                 if s == 0 {
                     return err("photos_per_query", "must be at least 1".into());
                 }
+                if p.channels != 3 {
+                    return err(
+                        "photo.channels",
+                        format!("must be 3 (RGB), is {}", p.channels),
+                    );
+                }
                 if p.width as usize != self.input_side || p.height as usize != self.input_side {
                     return err(
                         "photo",
@@ -225,23 +295,31 @@ impl ModelConfig {
         if let Err((field, msg)) = self.training.check() {
             return err(&format!("training.{field}"), msg);
         }
-        if !(self.features.floor_dbm.is_finite() && self.features.floor_dbm <= 0.0) {
-            return err(
-                "features.floor_dbm",
-                format!("must be a level in dBm ≤ 0, is {}", self.features.floor_dbm),
-            );
+        if let Some(why) = floor_dbm_problem(self.features.floor_dbm as f64) {
+            return err("features.floor_dbm", why);
         }
         if let Some(s) = &self.ap_stats {
-            if let Some(j) = s.std_db.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+            // Means of readings in [−150, 0] dBm and of the floor; deviations of the same.
+            let (lo, hi) = (MIN_FLOOR_DBM, 0.0);
+            if let Some(j) = s.std_db.iter().position(|&v| {
+                let v = v as f64;
+                !(v.is_finite() && (0.0..=MAX_STD_DB).contains(&v))
+            }) {
                 return err(
                     &format!("ap_stats.std_db[{j}]"),
-                    format!("must be a deviation ≥ 0 dB, is {}", s.std_db[j]),
+                    format!(
+                        "must be a deviation in 0…{MAX_STD_DB} dB, is {}",
+                        s.std_db[j]
+                    ),
                 );
             }
-            if let Some(j) = s.mean_dbm.iter().position(|v| !v.is_finite()) {
+            if let Some(j) = s.mean_dbm.iter().position(|&v| {
+                let v = v as f64;
+                !(v.is_finite() && (lo..=hi).contains(&v))
+            }) {
                 return err(
                     &format!("ap_stats.mean_dbm[{j}]"),
-                    "must be a number".into(),
+                    format!("must be a level in {lo}…{hi} dBm, is {}", s.mean_dbm[j]),
                 );
             }
         }
@@ -267,11 +345,16 @@ impl ModelConfig {
                 );
             }
             let t = n.result.temperature();
-            if !(t.is_finite() && t > 0.0) {
+            let (t_lo, t_hi) = TEMPERATURE_RANGE;
+            // (exp of the search's last ln T may pass the top by a rounding.)
+            if !(t.is_finite() && t >= t_lo && t <= t_hi * (1.0 + 1e-12)) {
                 return err(
                     &format!("{field}.result.calibration.temperature"),
-                    format!("must be a positive number, is {t}"),
+                    format!("must be in {t_lo}…{t_hi}, the range calibration searches, is {t}"),
                 );
+            }
+            if let Some((name, why)) = n.result.problem() {
+                return err(&format!("{field}.result.{name}"), why);
             }
             // A bare file name: the model directory has no subdirectories.
             if n.file.contains('/') || !crate::paths::stays_inside(&n.file) {

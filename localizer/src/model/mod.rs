@@ -14,7 +14,8 @@ mod predict;
 pub mod weights;
 
 pub use config::{
-    ModelConfig, NetworkEntry, SurveyInfo, TrainResult, MIN_INPUT_SIDE, MODEL_SCHEMA_VERSION,
+    ModelConfig, NetworkEntry, SurveyInfo, TrainResult, MAX_INPUT_SIDE, MIN_INPUT_SIDE,
+    MODEL_SCHEMA_VERSION,
 };
 pub use error::ModelError;
 pub use input::InputBuilder;

@@ -1,7 +1,7 @@
 //! Predictions of a model on the records of a query dataset.
 
 use super::{InputBuilder, Model, ModelError};
-use crate::dataset::align::{column_map, realign};
+use crate::dataset::align::{column_map, mismatch, realign, Reference};
 use crate::dataset::{Manifest, Record};
 use crate::features::photos::{canonical_order, ring_group};
 use crate::likelihood::Likelihoods;
@@ -11,10 +11,6 @@ use std::path::{Path, PathBuf};
 
 /// Queries per forward pass.
 const BATCH: usize = 64;
-
-/// Largest difference between a model's and a dataset's centre of the same cell, in metres,
-/// still counted as the same cell (positions are written with far finer resolution).
-const SAME_CENTRE_M: f64 = 1e-3;
 
 /// A model matched to one query dataset: the AP column map and what the dataset offers.
 #[derive(Debug)]
@@ -42,36 +38,11 @@ impl<'m> Predictor<'m> {
                 format!("cannot be used on {}: {what}", dataset.display()),
             ))
         };
-        if manifest.cells.len() != c.n_cells {
-            return both(format!(
-                "the model was trained on N = {} cells and the dataset has N = {}; a model \
-                 localizes only over the cells it was trained on",
-                c.n_cells,
-                manifest.cells.len()
-            ));
-        }
-        for (i, (a, b)) in c.cells.iter().zip(&manifest.cells).enumerate() {
-            if a.id != b.id
-                || (a.x_m - b.x_m).abs() > SAME_CENTRE_M
-                || (a.y_m - b.y_m).abs() > SAME_CENTRE_M
-            {
-                return both(format!(
-                    "cell {i} is \"{}\" at ({:.3}, {:.3}) m in the model but \"{}\" at \
-                     ({:.3}, {:.3}) m in the dataset",
-                    a.id, a.x_m, a.y_m, b.id, b.x_m, b.y_m
-                ));
-            }
+        if let Some(why) = mismatch(Reference::Model, &c.cells, &c.aps, manifest) {
+            return both(why);
         }
         let map = column_map(&manifest.aps, &c.aps);
         let shared = map.iter().filter(|m| m.is_some()).count();
-        if shared == 0 {
-            return both(format!(
-                "none of the dataset's K = {} APs is among the model's K = {} (different \
-                 building, or APs named differently)",
-                manifest.k(),
-                c.k
-            ));
-        }
         let with_photos = match (c.photo, manifest.image) {
             (Some(want), Some(have)) => {
                 if want.width != have.width || want.height != have.height {

@@ -13,7 +13,7 @@ pub const ECE_BINS: usize = 15;
 /// query between the spots; a network that separates them perfectly would be sharpened
 /// without bound (T → 0), making one confident network overrule the others in the
 /// Hadamard product exactly when the building has changed. Scaling only ever softens.
-const T_RANGE: (f64, f64) = (1.0, 50.0);
+pub const TEMPERATURE_RANGE: (f64, f64) = (1.0, 50.0);
 
 /// How a network's outputs were calibrated, measured on the held-out samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -94,7 +94,7 @@ pub fn calibrate(logits: &[f32], classes: usize, labels: &[u32]) -> Option<Calib
         return None;
     }
     let f = |log_t: f64| nll(logits, classes, labels, log_t.exp());
-    let (mut a, mut b) = (T_RANGE.0.ln(), T_RANGE.1.ln());
+    let (mut a, mut b) = (TEMPERATURE_RANGE.0.ln(), TEMPERATURE_RANGE.1.ln());
     let r = (5f64.sqrt() - 1.0) / 2.0;
     let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
     let (mut fc, mut fd) = (f(c), f(d));

@@ -2,10 +2,12 @@
 //! any weight is trained.
 
 use super::TrainSettings;
-use crate::dataset::{Dataset, DatasetError};
+use crate::dataset::{cell_problem, Dataset, DatasetError, DatasetKind};
 use crate::features::{natural_side, ColumnStats, Standardize};
 use crate::model::MODEL_SCHEMA_VERSION;
-use crate::model::{ModelConfig, NetworkEntry, SurveyInfo, TrainResult, MIN_INPUT_SIDE};
+use crate::model::{
+    ModelConfig, NetworkEntry, SurveyInfo, TrainResult, MAX_INPUT_SIDE, MIN_INPUT_SIDE,
+};
 use crate::nets::NetKind;
 use std::path::Path;
 
@@ -21,18 +23,29 @@ pub struct Plan {
 /// Plans the model that `settings` train from the survey `data` (read from `dir`, for
 /// messages): keeps the survey's APs (the `max_aps` heard in the most scans when there are
 /// more), takes the photos' side as input side (for WiFi-only, max(M, K) and at least 16),
-/// and refuses what cannot be trained: a record without a cell, photos that are not square,
-/// a visual model on a dataset without photos.
+/// and refuses what cannot be trained: a dataset that is not a survey, a record without a
+/// cell, photos that are not square, a visual model on a dataset without photos, an input
+/// side beyond [`MAX_INPUT_SIDE`].
 pub fn plan(data: &Dataset, dir: &Path, settings: &TrainSettings) -> Result<Plan, DatasetError> {
     let m = &data.manifest;
     let mpath = dir.join("manifest.json");
     let rpath = dir.join("records.json");
-    if let Some(r) = data.records.iter().find(|r| r.cell.is_none()) {
+    if m.kind != DatasetKind::Survey {
         return Err(DatasetError::new(
-            &rpath,
-            format!("records[{}].cell", r.id),
-            "is null: training needs the surveyed cell of every record",
+            &mpath,
+            "kind",
+            "is \"query\": a model is trained on a survey dataset (kind \"survey\"), one \
+             record per surveyed point",
         ));
+    }
+    for r in &data.records {
+        if let Some(why) = cell_problem(m.kind, r.cell, m.cells.len()) {
+            return Err(DatasetError::new(
+                &rpath,
+                format!("records[{}].cell", r.id),
+                why,
+            ));
+        }
     }
     if settings.scans_per_query == 0 || settings.photos_per_query == 0 {
         return Err(DatasetError::new(
@@ -93,6 +106,17 @@ pub fn plan(data: &Dataset, dir: &Path, settings: &TrainSettings) -> Result<Plan
             &mpath,
             "image",
             format!("input side {side} is below LeNet's smallest, {MIN_INPUT_SIDE}"),
+        ));
+    }
+    if side > MAX_INPUT_SIDE {
+        let field = if visual { "image" } else { "aps" };
+        return Err(DatasetError::new(
+            &mpath,
+            field,
+            format!(
+                "would make inputs of side {side}, beyond the largest, {MAX_INPUT_SIDE} \
+                 (fewer APs, --max-aps, or smaller photos)"
+            ),
         ));
     }
     let ap_stats = (settings.features.standardize == Standardize::Survey).then(|| {

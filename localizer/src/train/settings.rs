@@ -1,7 +1,8 @@
 //! Training settings: everything that makes a training run what it is, stored in the model.
 
 use super::recipe::{PhotoAugment, Recipe, Selection, WifiAugment};
-use crate::features::FeatureSettings;
+use crate::features::{floor_dbm_problem, FeatureSettings};
+use crate::model::{MAX_INPUT_SIDE, MIN_INPUT_SIDE};
 use serde::{Deserialize, Serialize};
 
 /// RSSI scans per query, M (paper, section "Experiment platform": M = 10).
@@ -20,6 +21,14 @@ pub const DEFAULT_MAX_APS: usize = 58;
 /// The robust recipe's [`TrainSettings::photo_order_from_deg`]: halfway between the floor
 /// plan's axes.
 pub const PHOTO_ORDER_FROM_DEG: f64 = -45.0;
+/// Most samples in a mini-batch: a batch of the visual networks' inputs takes about 0.2 MB a
+/// sample at 58 × 58 (f_wv: 16 planes), so 4096 of them about 1 GB with their activations'
+/// share; the paper's recipe uses 32.
+pub const MAX_BATCH_SIZE: usize = 4096;
+/// Largest σ of the WiFi augmentation's per-AP offset and per-reading noise, in dB: three
+/// times the largest shadowing σ of the indoor models (ITU-R P.1238 and multi-wall fits give
+/// 3–10 dB); beyond, every reading is noise and lands on the floor or 0 dBm.
+pub const MAX_RSSI_SIGMA_DB: f64 = 30.0;
 
 /// How to train a model from a survey dataset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -111,7 +120,9 @@ impl TrainSettings {
     }
 
     /// The field that is out of range and why, if any (names as in `model.json`'s
-    /// `training` and a scenario's `[train]`).
+    /// `training` and a scenario's `[train]`). Every number has a stated range (MODEL.md,
+    /// "Settings and their ranges"): beyond it a value is a mistake that would train on
+    /// NaN, abort on memory or write a model that cannot be loaded.
     pub fn check(&self) -> Result<(), (String, String)> {
         let bad = |f: &str, m: String| Err((f.to_string(), m));
         let finite_at_least = |v: f64, lo: f64| v.is_finite() && v >= lo;
@@ -129,16 +140,50 @@ impl TrainSettings {
         if self.pairs_per_point == Some(0) {
             return bad("pairs_per_point", "must be at least 1".into());
         }
-        if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
+        if self.batch_size > MAX_BATCH_SIZE {
             return bad(
-                "learning_rate",
-                format!("must be a positive number, is {}", self.learning_rate),
+                "batch_size",
+                format!(
+                    "must be at most {MAX_BATCH_SIZE} samples (a batch is held in memory), is {}",
+                    self.batch_size
+                ),
             );
         }
-        if !finite_at_least(self.weight_decay, 0.0) {
+        if self.warmup_epochs > self.epochs {
+            return bad(
+                "warmup_epochs",
+                format!(
+                    "must be at most the {} epochs, is {}",
+                    self.epochs, self.warmup_epochs
+                ),
+            );
+        }
+        if let Some(side) = self.input_side {
+            if !(MIN_INPUT_SIDE..=MAX_INPUT_SIDE).contains(&side) {
+                return bad(
+                    "input_side",
+                    format!(
+                        "must be {MIN_INPUT_SIDE}…{MAX_INPUT_SIDE} pixels (LeNet's smallest; \
+                         beyond the largest a batch of inputs takes gigabytes), is {side}"
+                    ),
+                );
+            }
+        }
+        // AdamW moves each weight by about the learning rate per step, and multiplies it by
+        // 1 − rate × decay: beyond 1 either destroys the weights.
+        if !(self.learning_rate.is_finite()
+            && self.learning_rate > 0.0
+            && self.learning_rate <= 1.0)
+        {
+            return bad(
+                "learning_rate",
+                format!("must be a rate in (0, 1], is {}", self.learning_rate),
+            );
+        }
+        if !(finite_at_least(self.weight_decay, 0.0) && self.weight_decay <= 1.0) {
             return bad(
                 "weight_decay",
-                format!("must be a number ≥ 0, is {}", self.weight_decay),
+                format!("must be a number in [0, 1], is {}", self.weight_decay),
             );
         }
         if !(self.val_fraction.is_finite() && (0.0..1.0).contains(&self.val_fraction)) {
@@ -154,30 +199,44 @@ impl TrainSettings {
                 format!("must be a heading in [-360, 360] degrees, is {from}"),
             );
         }
-        if !self.features.floor_dbm.is_finite() {
-            return bad("floor_dbm", "must be a number".into());
+        if let Some(why) = floor_dbm_problem(self.features.floor_dbm as f64) {
+            return bad("floor_dbm", why);
         }
         let w = &self.wifi_augment;
         let p = &self.photo_augment;
-        for (name, v, share) in [
-            ("ap_vanish_max", w.ap_vanish_max, true),
-            ("missed_reading", w.missed_reading, true),
-            ("ap_offset_db", w.ap_offset_db, false),
-            ("scan_noise_db", w.scan_noise_db, false),
-            ("exposure_stops", p.exposure_stops, false),
-            ("white_balance_stops", p.white_balance_stops, false),
-            ("contrast", p.contrast, false),
-            ("noise", p.noise, false),
-            ("occlusion", p.occlusion, true),
-            ("blur_px", p.blur_px, false),
-            ("viewpoint_m", p.viewpoint_m, false),
+        // (name, value, largest value, unit); a share is below 1.
+        for (name, v, max, unit) in [
+            ("ap_vanish_max", w.ap_vanish_max, 1.0, SHARE),
+            ("missed_reading", w.missed_reading, 1.0, SHARE),
+            ("ap_offset_db", w.ap_offset_db, MAX_RSSI_SIGMA_DB, "dB"),
+            ("scan_noise_db", w.scan_noise_db, MAX_RSSI_SIGMA_DB, "dB"),
+            ("exposure_stops", p.exposure_stops, 4.0, "stops"),
+            ("white_balance_stops", p.white_balance_stops, 2.0, "stops"),
+            ("contrast", p.contrast, 1.0, ""),
+            ("noise", p.noise, 1.0, "of full scale"),
+            ("occlusion", p.occlusion, 1.0, SHARE),
+            ("blur_px", p.blur_px, 8.0, "pixels"),
         ] {
-            if share && !(v.is_finite() && (0.0..1.0).contains(&v)) {
-                return bad(name, format!("must be a share in [0, 1), is {v}"));
-            }
-            if !finite_at_least(v, 0.0) {
+            if unit == SHARE {
+                if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+                    return bad(name, format!("must be a share in [0, 1), is {v}"));
+                }
+            } else if !finite_at_least(v, 0.0) {
                 return bad(name, format!("must be a number ≥ 0, is {v}"));
+            } else if v > max {
+                let unit = if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {unit}")
+                };
+                return bad(name, format!("must be at most {max}{unit}, is {v}"));
             }
+        }
+        if !finite_at_least(p.viewpoint_m, 0.0) {
+            return bad(
+                "viewpoint_m",
+                format!("must be a number ≥ 0, is {}", p.viewpoint_m),
+            );
         }
         if p.viewpoint_m > 0.5 * super::augment::VIEW_DEPTH_M {
             return bad(
@@ -198,6 +257,9 @@ impl TrainSettings {
         Ok(())
     }
 }
+
+/// Marks a setting of [`TrainSettings::check`] that is a share, in [0, 1).
+const SHARE: &str = "share";
 
 impl Default for TrainSettings {
     /// The robust recipe.

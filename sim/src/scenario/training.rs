@@ -253,6 +253,14 @@ mod tests {
         assert_eq!(field("ap_offset_db = nan"), "ap_offset_db");
         assert_eq!(field("photo_noise = -1.0"), "photo_noise");
         assert_eq!(field("shift_px = 20"), "shift_px");
+        assert_eq!(field("learning_rate = nan"), "learning_rate");
+        assert_eq!(field("learning_rate = -1.0"), "learning_rate");
+        assert_eq!(field("weight_decay = nan"), "weight_decay");
+        assert_eq!(field("floor_dbm = 500.0"), "floor_dbm");
+        assert_eq!(field("max_aps = 0"), "max_aps");
+        assert_eq!(field("blur_px = 1e9"), "blur_px");
+        assert_eq!(field("batch_size = 100000"), "batch_size");
+        assert_eq!(field("epochs = 3\nwarmup_epochs = 4"), "warmup_epochs");
         assert_eq!(
             field("photo_order_from_deg = 400.0"),
             "photo_order_from_deg"

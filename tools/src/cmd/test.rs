@@ -5,10 +5,12 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use wivi_localizer::dataset::Cell;
+use wivi_localizer::dataset::align::{mismatch, Reference};
+use wivi_localizer::dataset::{Cell, DatasetKind};
 use wivi_localizer::evaluation::{
     evaluate, format_table, write_report, EstimatesFile, Evaluation, EvaluationInput, MetricsFile,
 };
+use wivi_localizer::features::floor_dbm_problem;
 use wivi_localizer::methods::{
     self, Available, Fingerprints, NamedMethod, PhotoIndex, DEFAULT_BLOCKS, DEFAULT_FLOOR_DBM,
 };
@@ -37,6 +39,10 @@ pub struct TestArgs {
     /// RSSI given to an AP not heard, for k-NN, in dBm (the UJI README's k-NN uses -105).
     #[arg(long, default_value_t = DEFAULT_FLOOR_DBM, allow_hyphen_values = true)]
     pub knn_floor_dbm: f64,
+    /// Take a survey dataset's own records as the queries (--data): how well the networks
+    /// fit their training data; without it --data must be a query dataset.
+    #[arg(long)]
+    pub survey_as_queries: bool,
 }
 
 /// Runs `wivi test`: evaluates, writes the report files, prints the table.
@@ -68,20 +74,42 @@ pub struct TestOutcome {
 
 /// Evaluates the methods `args` asks for and writes the report files.
 pub fn evaluate_args(args: &TestArgs) -> Result<TestOutcome> {
-    // An RSSI level a card could report for an AP it does not hear: cards report −100 dBm
-    // or so at sensitivity, the UJI README's k-NN uses −105; NaN would make every distance
-    // NaN and k-NN pick cells at random.
-    let floor = args.knn_floor_dbm;
-    if !(floor.is_finite() && (-200.0..=0.0).contains(&floor)) {
-        anyhow::bail!("--knn-floor-dbm must be a level in -200…0 dBm, is {floor}");
+    // NaN would make every distance NaN and k-NN pick cells at random.
+    if let Some(why) = floor_dbm_problem(args.knn_floor_dbm) {
+        bail!("--knn-floor-dbm {why}");
     }
     let queries = Dataset::read(&args.data)
         .with_context(|| format!("cannot read the query dataset {}", args.data.display()))?;
+    if queries.manifest.kind == DatasetKind::Survey && !args.survey_as_queries {
+        bail!(
+            "{}: kind: is \"survey\": wivi test localizes the records of a query dataset \
+             (kind \"query\"); give --survey-as-queries to evaluate on a survey's own records",
+            args.data.join("manifest.json").display()
+        );
+    }
     let survey = match &args.survey {
-        Some(dir) => Some(
-            Dataset::read(dir)
-                .with_context(|| format!("cannot read the survey dataset {}", dir.display()))?,
-        ),
+        Some(dir) => {
+            let s = Dataset::read(dir)
+                .with_context(|| format!("cannot read the survey dataset {}", dir.display()))?;
+            let manifest = dir.join("manifest.json");
+            if s.manifest.kind != DatasetKind::Survey {
+                bail!(
+                    "{}: kind: is \"query\": --survey takes a survey dataset (kind \"survey\"), \
+                     whose records are the surveyed points k-NN and visual_nn compare with",
+                    manifest.display()
+                );
+            }
+            // As a model refuses them (Model::bind): another building, another survey.
+            let m = &s.manifest;
+            if let Some(why) = mismatch(Reference::Survey, &m.cells, &m.aps, &queries.manifest) {
+                bail!(
+                    "{}: cannot be used on {}: {why}",
+                    manifest.display(),
+                    args.data.display()
+                );
+            }
+            Some(s)
+        }
         None => None,
     };
     let fingerprints = survey
