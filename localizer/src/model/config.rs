@@ -117,21 +117,17 @@ impl TrainResult {
     /// loss or error below 0 or not a number, an accuracy beyond [0, 1], a kept epoch
     /// beyond those run.
     fn problem(&self) -> Option<(&'static str, String)> {
-        let share = |v: f64| v.is_finite() && (0.0..=1.0).contains(&v);
-        let at_least_0 = |v: f64| v.is_finite() && v >= 0.0;
-        for (name, v, ok) in [
-            (
-                "train_loss",
-                Some(self.train_loss),
-                at_least_0 as fn(f64) -> bool,
-            ),
-            ("val_loss", self.val_loss, at_least_0),
-            ("val_error_m", self.val_error_m, at_least_0),
-            ("train_accuracy", Some(self.train_accuracy), share),
-            ("val_accuracy", self.val_accuracy, share),
+        // (name, value, whether it is a share in [0, 1] rather than a number ≥ 0)
+        for (name, v, share) in [
+            ("train_loss", Some(self.train_loss), false),
+            ("val_loss", self.val_loss, false),
+            ("val_error_m", self.val_error_m, false),
+            ("train_accuracy", Some(self.train_accuracy), true),
+            ("val_accuracy", self.val_accuracy, true),
         ] {
-            if let Some(v) = v.filter(|&v| !ok(v)) {
-                let what = if ok == share {
+            let Some(v) = v else { continue };
+            if !(v.is_finite() && v >= 0.0 && (!share || v <= 1.0)) {
+                let what = if share {
                     "a share in [0, 1]"
                 } else {
                     "a number ≥ 0"

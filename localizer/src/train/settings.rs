@@ -204,32 +204,41 @@ impl TrainSettings {
         }
         let w = &self.wifi_augment;
         let p = &self.photo_augment;
-        // (name, value, largest value, unit); a share is below 1.
-        for (name, v, max, unit) in [
-            ("ap_vanish_max", w.ap_vanish_max, 1.0, SHARE),
-            ("missed_reading", w.missed_reading, 1.0, SHARE),
-            ("ap_offset_db", w.ap_offset_db, MAX_RSSI_SIGMA_DB, "dB"),
-            ("scan_noise_db", w.scan_noise_db, MAX_RSSI_SIGMA_DB, "dB"),
-            ("exposure_stops", p.exposure_stops, 4.0, "stops"),
-            ("white_balance_stops", p.white_balance_stops, 2.0, "stops"),
-            ("contrast", p.contrast, 1.0, ""),
-            ("noise", p.noise, 1.0, "of full scale"),
-            ("occlusion", p.occlusion, 1.0, SHARE),
-            ("blur_px", p.blur_px, 8.0, "pixels"),
+        for (name, v, range) in [
+            ("ap_vanish_max", w.ap_vanish_max, Share),
+            ("missed_reading", w.missed_reading, Share),
+            (
+                "ap_offset_db",
+                w.ap_offset_db,
+                UpTo(MAX_RSSI_SIGMA_DB, " dB"),
+            ),
+            (
+                "scan_noise_db",
+                w.scan_noise_db,
+                UpTo(MAX_RSSI_SIGMA_DB, " dB"),
+            ),
+            ("exposure_stops", p.exposure_stops, UpTo(4.0, " stops")),
+            (
+                "white_balance_stops",
+                p.white_balance_stops,
+                UpTo(2.0, " stops"),
+            ),
+            ("contrast", p.contrast, UpTo(1.0, "")),
+            ("noise", p.noise, UpTo(1.0, " of full scale")),
+            ("occlusion", p.occlusion, Share),
+            ("blur_px", p.blur_px, UpTo(8.0, " pixels")),
         ] {
-            if unit == SHARE {
-                if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+            match range {
+                Share if !(v.is_finite() && (0.0..1.0).contains(&v)) => {
                     return bad(name, format!("must be a share in [0, 1), is {v}"));
                 }
-            } else if !finite_at_least(v, 0.0) {
-                return bad(name, format!("must be a number ≥ 0, is {v}"));
-            } else if v > max {
-                let unit = if unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" {unit}")
-                };
-                return bad(name, format!("must be at most {max}{unit}, is {v}"));
+                UpTo(..) if !finite_at_least(v, 0.0) => {
+                    return bad(name, format!("must be a number ≥ 0, is {v}"));
+                }
+                UpTo(max, unit) if v > max => {
+                    return bad(name, format!("must be at most {max}{unit}, is {v}"));
+                }
+                _ => {}
             }
         }
         if !finite_at_least(p.viewpoint_m, 0.0) {
@@ -258,8 +267,15 @@ impl TrainSettings {
     }
 }
 
-/// Marks a setting of [`TrainSettings::check`] that is a share, in [0, 1).
-const SHARE: &str = "share";
+/// The range of an augmentation setting in [`TrainSettings::check`].
+#[derive(Clone, Copy)]
+enum Range {
+    /// A share, in [0, 1).
+    Share,
+    /// From 0 to this value, in this unit (with its leading space).
+    UpTo(f64, &'static str),
+}
+use Range::{Share, UpTo};
 
 impl Default for TrainSettings {
     /// The robust recipe.
