@@ -479,22 +479,19 @@ fn a_survey_record_without_a_cell_is_refused_and_a_query_record_may_lack_one() {
 #[test]
 fn a_photo_strip_that_is_not_8_bit_rgb_is_refused_naming_its_colour_type_and_depth() {
     // Each one decoded and converted to RGB8 without a word before.
-    let grey = image::GrayImage::new(24, 4);
-    let rgba = image::RgbaImage::new(24, 4);
-    let rgb16 = image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::new(24, 4);
-    let cases: [(&str, Box<dyn Fn(&Path)>); 3] = [
-        (
-            "is a PNG of colour type 0 (grey), 8 bits per sample",
-            Box::new(move |p| grey.save(p).unwrap()),
-        ),
-        (
-            "is a PNG of colour type 6 (RGBA), 8 bits per sample",
-            Box::new(move |p| rgba.save(p).unwrap()),
-        ),
-        (
-            "is a PNG of colour type 2 (RGB), 16 bits per sample",
-            Box::new(move |p| rgb16.save(p).unwrap()),
-        ),
+    type Save = fn(&Path);
+    let cases: [(&str, Save); 3] = [
+        ("is a PNG of colour type 0 (grey), 8 bits per sample", |p| {
+            image::GrayImage::new(24, 4).save(p).unwrap()
+        }),
+        ("is a PNG of colour type 6 (RGBA), 8 bits per sample", |p| {
+            image::RgbaImage::new(24, 4).save(p).unwrap()
+        }),
+        ("is a PNG of colour type 2 (RGB), 16 bits per sample", |p| {
+            image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::new(24, 4)
+                .save(p)
+                .unwrap()
+        }),
     ];
     for (says, save) in cases {
         let msg = broken(|d| save(&d.join("images/000001.png")));

@@ -188,6 +188,7 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
             "--floor-dbm must be a level in -200…0 dBm, is 500",
         ),
         ("--max-aps", "0", "--max-aps must be at least 1"),
+        ("--patience", "0", "--patience must be at least 1"),
         (
             "--batch-size",
             "100000000000",

@@ -129,6 +129,8 @@ impl TrainSettings {
         for (name, v) in [
             ("epochs", self.epochs),
             ("batch_size", self.batch_size),
+            // (0 was taken as 1.)
+            ("patience", self.patience),
             ("max_aps", self.max_aps),
             ("scans_per_query", self.scans_per_query),
             ("photos_per_query", self.photos_per_query),
