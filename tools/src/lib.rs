@@ -1,5 +1,6 @@
 //! The library behind the `wivi` command: one module per subcommand, callable from tests.
 
+pub mod aliasing;
 pub mod bench;
 pub mod cmd;
 pub mod experiment;

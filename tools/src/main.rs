@@ -30,6 +30,9 @@ enum Command {
     Collect(wivi::cmd::collect::CollectArgs),
     /// Camera views as PNG: one view, or a contact sheet of views from around the floor.
     Render(wivi::cmd::render::RenderArgs),
+    /// The camera: the visual aliasing map (which survey points look alike).
+    #[command(subcommand)]
+    Camera(wivi::cmd::camera::CameraCmd),
     /// The WiFi radio: heat maps of an AP's mean RSSI, statistics of simulated scans.
     #[command(subcommand)]
     Radio(wivi::cmd::radio::RadioCmd),
@@ -76,6 +79,7 @@ fn main() -> ExitCode {
         Command::Survey(a) => wivi::cmd::survey::run(a),
         Command::Collect(a) => wivi::cmd::collect::run(a),
         Command::Render(a) => wivi::cmd::render::run(a),
+        Command::Camera(c) => wivi::cmd::camera::run(c),
         Command::Radio(c) => wivi::cmd::radio::run(c),
         Command::Bench(c) => wivi::cmd::bench::run(c),
         Command::Import(c) => wivi::cmd::import::run(c),

@@ -28,7 +28,7 @@ pub use candidates::{
     within_radius_of_wifi, TangSettings,
 };
 pub use knn::{FingerprintSet, Fingerprints, KnnSettings, DEFAULT_FLOOR_DBM};
-pub use visual_nn::{PhotoIndex, DEFAULT_BLOCKS};
+pub use visual_nn::{ring_distance, PhotoIndex, Thumb, DEFAULT_BLOCKS};
 
 use crate::fusion::TrajectoryMedian;
 use crate::metrics::Point;

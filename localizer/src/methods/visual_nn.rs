@@ -6,7 +6,7 @@
 //! whose photos are nearest in total.
 
 use super::Estimate;
-use crate::dataset::{Cell, Dataset, Photos, Record};
+use crate::dataset::{Cell, Dataset, Record};
 use crate::features::resample::AreaResampler;
 use crate::metrics::Point;
 
@@ -15,11 +15,45 @@ use crate::metrics::Point;
 /// drop the texture that changes between two visits).
 pub const DEFAULT_BLOCKS: usize = 8;
 
-/// One survey photo: its heading and its thumbnail.
-#[derive(Debug, Clone)]
-struct Thumb {
-    yaw_rad: f64,
-    values: Vec<f32>,
+/// One photo as `visual_nn` compares it: its heading and its thumbnail.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Thumb {
+    /// Heading of the photo, counter-clockwise from east, in radians.
+    pub yaw_rad: f64,
+    /// The `3 × blocks × blocks` thumbnail: channel planes, values in [0, 1].
+    pub values: Vec<f32>,
+}
+
+impl Thumb {
+    /// The thumbnail of one RGB8 photo `rgb` (`side × side × 3` bytes, row-major) taken at
+    /// heading `yaw_rad`, block-averaged by `resampler` (from `side` to the blocks).
+    pub fn of_photo(rgb: &[u8], yaw_rad: f64, resampler: &mut AreaResampler) -> Thumb {
+        let mut values = Vec::new();
+        thumbnail(rgb, resampler, &mut values);
+        Thumb { yaw_rad, values }
+    }
+}
+
+/// The `visual_nn` distance of a ring of photos to another: the sum over `queries` of the
+/// squared thumbnail difference to the photo of `ring` of the nearest heading (the first of
+/// equally near ones). `ring` must not be empty.
+pub fn ring_distance(queries: &[Thumb], ring: &[Thumb]) -> f64 {
+    queries
+        .iter()
+        .map(|q| {
+            let t = ring
+                .iter()
+                .min_by(|a, b| {
+                    heading_gap(a.yaw_rad, q.yaw_rad).total_cmp(&heading_gap(b.yaw_rad, q.yaw_rad))
+                })
+                .expect("a ring with thumbnails");
+            q.values
+                .iter()
+                .zip(&t.values)
+                .map(|(a, b)| ((a - b) as f64).powi(2))
+                .sum::<f64>()
+        })
+        .sum()
 }
 
 /// The thumbnails of a survey's photos, cell by cell.
@@ -31,13 +65,11 @@ pub struct PhotoIndex {
     per_cell: Vec<Vec<Thumb>>,
 }
 
-/// `3 × blocks × blocks` thumbnail of photo `i` of `photos` (channel planes, values in
-/// [0, 1]).
-fn thumbnail(photos: &Photos, i: usize, resampler: &mut AreaResampler, out: &mut Vec<f32>) {
-    let side = photos.width as usize;
+/// `3 × blocks × blocks` thumbnail of the `side × side` RGB8 photo `px` (channel planes,
+/// values in [0, 1]).
+fn thumbnail(px: &[u8], resampler: &mut AreaResampler, out: &mut Vec<f32>) {
     let b = resampler.to();
-    let px = photos.photo(i);
-    let mut plane = vec![0f32; side * side];
+    let mut plane = vec![0f32; px.len() / 3];
     let mut small = vec![0f32; b * b];
     out.clear();
     for ch in 0..3 {
@@ -72,9 +104,7 @@ impl PhotoIndex {
                 continue;
             };
             for (i, &yaw_rad) in r.photo_yaw_rad.iter().enumerate().take(p.count) {
-                let mut values = Vec::new();
-                thumbnail(p, i, &mut resampler, &mut values);
-                per_cell[c].push(Thumb { yaw_rad, values });
+                per_cell[c].push(Thumb::of_photo(p.photo(i), yaw_rad, &mut resampler));
             }
         }
         per_cell
@@ -102,36 +132,16 @@ impl PhotoIndex {
             return None;
         }
         let mut resampler = AreaResampler::new(self.side, self.blocks);
-        let queries: Vec<(f64, Vec<f32>)> = (0..p.count)
+        let queries: Vec<Thumb> = (0..p.count)
             .map(|i| {
-                let mut v = Vec::new();
-                thumbnail(p, i, &mut resampler, &mut v);
-                (record.photo_yaw_rad.get(i).copied().unwrap_or(0.0), v)
+                let yaw = record.photo_yaw_rad.get(i).copied().unwrap_or(0.0);
+                Thumb::of_photo(p.photo(i), yaw, &mut resampler)
             })
             .collect();
         Some(
             self.per_cell
                 .iter()
-                .map(|thumbs| {
-                    (!thumbs.is_empty()).then(|| {
-                        queries
-                            .iter()
-                            .map(|(yaw, q)| {
-                                let t = thumbs
-                                    .iter()
-                                    .min_by(|a, b| {
-                                        heading_gap(a.yaw_rad, *yaw)
-                                            .total_cmp(&heading_gap(b.yaw_rad, *yaw))
-                                    })
-                                    .expect("a cell with thumbnails");
-                                q.iter()
-                                    .zip(&t.values)
-                                    .map(|(a, b)| ((a - b) as f64).powi(2))
-                                    .sum::<f64>()
-                            })
-                            .sum()
-                    })
-                })
+                .map(|thumbs| (!thumbs.is_empty()).then(|| ring_distance(&queries, thumbs)))
                 .collect(),
         )
     }

@@ -5,6 +5,7 @@ pub mod bench_radio;
 pub mod bench_render;
 pub mod bench_train;
 mod bench_train_breakdown;
+pub mod camera;
 pub mod collect;
 pub mod dataset;
 pub mod import;
