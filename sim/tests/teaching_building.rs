@@ -2,7 +2,7 @@
 //! offices, corridors, 58 logical APs and a survey along its halls and corridors.
 
 use std::path::Path;
-use wivi_sim::scene::{Band, RoomKind};
+use wivi_sim::scene::{Band, FurnitureKind, RoomKind};
 use wivi_sim::world::Element;
 use wivi_sim::{Scene, World};
 
@@ -106,18 +106,51 @@ fn corridor_b_east_of_the_cafeteria_is_a_look_alike_stretch_and_corridor_a_west_
         .iter()
         .filter(|p| in_box(p.at, 0.0, 16.0, 8.0, 11.0));
     assert!(a_west.count() >= 5);
-    // The same locker banks repeat along Corridor B east.
+    // The same locker banks repeat along the stretch (x = 27 to 52; beyond it C114's bank by
+    // the exit is shorter).
     let banks: Vec<_> = s
         .furniture
         .iter()
         .filter(|f| {
-            f.at[0] > 30.0 && (19.0..22.0).contains(&f.at[1]) && f.material == "metal_locker"
+            (27.0..52.0).contains(&f.at[0])
+                && (19.0..22.0).contains(&f.at[1])
+                && f.material == "metal_locker"
         })
         .collect();
     assert!(banks.len() >= 3);
     assert!(banks
         .windows(2)
         .all(|w| w[0].size_m == w[1].size_m && w[0].repeat == w[1].repeat));
+}
+
+#[test]
+fn the_wings_differ_as_a_real_buildings_do_outside_the_look_alike_stretches() {
+    // Corridor A and B are painted differently (wings colour-coded), the west wing's lockers
+    // differ from the east wing's, and boards hang only outside the look-alike stretches
+    // (scenes/README.md, "Content of the default building against aliasing").
+    let s = scene();
+    let finish = |name: &str| s.room(name).unwrap().wall_finish.clone().unwrap();
+    assert_ne!(finish("Corridor A"), finish("Corridor B"));
+    let bank = |id: &str| {
+        s.furniture
+            .iter()
+            .find(|f| f.id.as_deref() == Some(id))
+            .unwrap()
+            .material
+            .clone()
+    };
+    assert_ne!(bank("lockers-A-C102"), bank("lockers-A-C105"));
+    let boards: Vec<_> = s
+        .furniture
+        .iter()
+        .filter(|f| f.kind == FurnitureKind::Noticeboard && (8.0..22.0).contains(&f.at[1]))
+        .collect();
+    assert!(boards.len() >= 8, "{}", boards.len());
+    for b in boards {
+        let in_b = (19.0..22.0).contains(&b.at[1]) && (27.0..52.0).contains(&b.at[0]);
+        let in_a = (8.0..11.0).contains(&b.at[1]) && (44.0..54.0).contains(&b.at[0]);
+        assert!(!in_a && !in_b, "{:?} in a look-alike stretch", b.id);
+    }
 }
 
 #[test]

@@ -9,9 +9,10 @@ use anyhow::Result;
 use plotters::prelude::*;
 use wivi_sim::{Scene, World};
 
-/// The colours of floor distances: pale to dark blue up to the far distance, then orange to
-/// dark red up to the scale's end (ColorBrewer's Blues and YlOrRd, Harrower & Brewer 2003), so
-/// a far look-alike never shares a colour with a near one.
+/// The colours of floor distances: pale to dark blue up to the far distance, then orange
+/// through red to dark red on a logarithmic scale up to the scale's end (ColorBrewer's Blues
+/// and YlOrRd, Harrower & Brewer 2003), so a far look-alike never shares a colour with a near
+/// one and 7 m and 30 m look apart.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DistanceScale {
     /// Where near turns far, in metres.
@@ -22,8 +23,11 @@ pub struct DistanceScale {
 
 const NEAR_FROM: RGBColor = RGBColor(0xc6, 0xdb, 0xef);
 const NEAR_TO: RGBColor = RGBColor(0x21, 0x71, 0xb5);
-const FAR_FROM: RGBColor = RGBColor(0xfd, 0xae, 0x61);
-const FAR_TO: RGBColor = RGBColor(0x99, 0x00, 0x0d);
+const FAR_FROM: RGBColor = RGBColor(0xfe, 0xb2, 0x4c);
+const FAR_MID: RGBColor = RGBColor(0xe3, 0x1a, 0x1c);
+const FAR_TO: RGBColor = RGBColor(0x67, 0x00, 0x0d);
+/// Share of the colour bar that the near distances take.
+const NEAR_SHARE: f64 = 0.2;
 
 fn mix(a: RGBColor, b: RGBColor, t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);
@@ -44,17 +48,34 @@ impl DistanceScale {
         }
     }
 
+    /// Where floor distance `d_m` lies on the colour bar, 0 (0 m) to 1 (the end): linear up
+    /// to the far distance, logarithmic beyond.
+    pub fn position(&self, d_m: f64) -> f64 {
+        if d_m <= self.far_m {
+            NEAR_SHARE * (d_m / self.far_m).max(0.0)
+        } else {
+            let t = (d_m / self.far_m).ln() / (self.max_m / self.far_m).ln();
+            NEAR_SHARE + (1.0 - NEAR_SHARE) * t.min(1.0)
+        }
+    }
+
+    /// The colour at `position` on the bar.
+    fn color_at(&self, position: f64) -> RGBColor {
+        if position <= NEAR_SHARE {
+            mix(NEAR_FROM, NEAR_TO, position / NEAR_SHARE)
+        } else {
+            let t = (position - NEAR_SHARE) / (1.0 - NEAR_SHARE);
+            if t < 0.5 {
+                mix(FAR_FROM, FAR_MID, 2.0 * t)
+            } else {
+                mix(FAR_MID, FAR_TO, 2.0 * t - 1.0)
+            }
+        }
+    }
+
     /// The colour of floor distance `d_m`.
     pub fn color(&self, d_m: f64) -> RGBColor {
-        if d_m <= self.far_m {
-            mix(NEAR_FROM, NEAR_TO, d_m / self.far_m)
-        } else {
-            mix(
-                FAR_FROM,
-                FAR_TO,
-                (d_m - self.far_m) / (self.max_m - self.far_m),
-            )
-        }
+        self.color_at(self.position(d_m))
     }
 }
 
@@ -98,10 +119,10 @@ pub fn draw_png(scene: &Scene, map: &AliasingMap) -> Result<Vec<u8>> {
         plan.with_chart(canvas, |chart, legend| {
             plan.draw_building(chart)?;
             for &(a, b, d) in &links {
-                let width = if d > s.far_m { 3 } else { 1 };
+                let width = if d > s.far_m { 2 } else { 1 };
                 chart
                     .draw_series([PathElement::new(
-                        vec![a, b],
+                        arc(a, b),
                         scale.color(d).stroke_width(width),
                     )])
                     .map_err(plot_error)?;
@@ -118,6 +139,29 @@ pub fn draw_png(scene: &Scene, map: &AliasingMap) -> Result<Vec<u8>> {
             draw_legend(legend, map, &scale)
         })
     })
+}
+
+/// Bulge of a link's arc, as a share of its length: links along one corridor would
+/// otherwise lie on top of each other and of the corridor's points.
+const ARC_BULGE: f32 = 0.15;
+
+/// Points along an arc from `a` to `b` (metres), a quadratic Bézier curve bulging to the
+/// left of the way from the lesser point to the greater, so that the links of a pair
+/// coincide.
+fn arc(a: (f32, f32), b: (f32, f32)) -> Vec<(f32, f32)> {
+    let (a, b) = if a <= b { (a, b) } else { (b, a) };
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let c = (
+        0.5 * (a.0 + b.0) - ARC_BULGE * dy,
+        0.5 * (a.1 + b.1) + ARC_BULGE * dx,
+    );
+    (0..=24)
+        .map(|i| {
+            let t = i as f32 / 24.0;
+            let (u, v, w) = ((1.0 - t) * (1.0 - t), 2.0 * t * (1.0 - t), t * t);
+            (u * a.0 + v * c.0 + w * b.0, u * a.1 + v * c.1 + w * b.1)
+        })
+        .collect()
 }
 
 /// The legend: what a line is, and the colour bar of floor distances.
@@ -142,7 +186,7 @@ fn draw_legend(
     }
     y += 12;
     for line in [
-        "Line: a survey point to the point",
+        "Arc: a survey point to the point",
         "whose photo ring looks most like",
         "its own (visual_nn's distance:",
         "8 × 8 thumbnails, summed squared",
@@ -173,24 +217,25 @@ fn draw_legend(
     // The bar: 0 m at the top, the scale's end at the bottom.
     let bar_px = 260;
     for k in 0..bar_px {
-        let d = scale.max_m * k as f64 / (bar_px - 1) as f64;
+        let position = k as f64 / (bar_px - 1) as f64;
         legend
             .draw(&Rectangle::new(
                 [(12, y + k), (40, y + k + 1)],
-                scale.color(d).filled(),
+                scale.color_at(position).filled(),
             ))
             .map_err(plot_error)?;
     }
     let mut ticks = vec![0.0, scale.far_m];
     let mut t = 10.0;
-    while t <= scale.max_m + 1e-9 {
+    while t < scale.max_m {
         if t > scale.far_m {
             ticks.push(t);
         }
-        t += 10.0;
+        t *= 2.0;
     }
+    ticks.push(scale.max_m);
     for d in ticks {
-        let ty = y + ((d / scale.max_m) * (bar_px - 1) as f64).round() as i32;
+        let ty = y + (scale.position(d) * (bar_px - 1) as f64).round() as i32;
         legend
             .draw(&PathElement::new(vec![(40, ty), (46, ty)], BLACK))
             .map_err(plot_error)?;
