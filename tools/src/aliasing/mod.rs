@@ -79,6 +79,9 @@ pub struct PointLookAlikes {
     /// The other points whose rings are nearest to this one's, nearest first (the first of
     /// equal ones by index).
     pub look_alikes: Vec<LookAlike>,
+    /// The most alike of the points within the far distance (its neighbours), to weigh a far
+    /// look-alike against: `None` when no point is that near.
+    pub nearest_near: Option<LookAlike>,
 }
 
 /// Points joined by far nearest look-alikes (each point to its nearest look-alike when that
@@ -237,22 +240,28 @@ pub fn map_from_rings(
             .map(|j| (j, ring_distance(&rings[i], &rings[j])))
             .collect();
         others.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        let look_alike = |&(j, d): &(usize, f64)| LookAlike {
+            point: points[j].index,
+            room: points[j].room.clone(),
+            distance_m: round(floor_distance(p.at, points[j].at), 3),
+            image_distance: round(d, 4),
+        };
         let look_alikes = others
             .iter()
             .take(settings.look_alikes.max(1))
-            .map(|&(j, d)| LookAlike {
-                point: points[j].index,
-                room: points[j].room.clone(),
-                distance_m: round(floor_distance(p.at, points[j].at), 3),
-                image_distance: round(d, 4),
-            })
+            .map(look_alike)
             .collect();
+        let nearest_near = others
+            .iter()
+            .find(|&&(j, _)| floor_distance(p.at, points[j].at) <= settings.far_m)
+            .map(look_alike);
         entries.push(PointLookAlikes {
             point: p.index,
             x_m: round(p.at[0] as f64, 3),
             y_m: round(p.at[1] as f64, 3),
             room: p.room.clone(),
             look_alikes,
+            nearest_near,
         });
     }
     let summary = summarize(points, &entries, settings.far_m);
@@ -407,6 +416,12 @@ mod tests {
         // (0.62 − 0.6)² × 12 values × 4 photos.
         assert!((first(1).image_distance - 0.0192).abs() < 1e-6);
         assert_eq!(map.points[0].look_alikes.len(), 2);
+        // The twins have no neighbour within 5 m; the middle points have each other.
+        assert_eq!(map.points[0].nearest_near, None);
+        assert_eq!(
+            map.points[1].nearest_near.as_ref().map(|l| l.point),
+            Some(2)
+        );
         assert_eq!(map.summary.far, vec![0, 3]);
         assert_eq!(map.summary.far_points, 2);
         assert_eq!(

@@ -77,7 +77,7 @@ fn aliasing(a: AliasingArgs) -> Result<()> {
     };
     let mut camera = Camera::new(&scene, a.camera.params()).context("cannot start the camera")?;
     let map = aliasing_map(&scene, &mut camera, light, &settings)
-        .with_context(|| format!("{}", a.scene.display()))?;
+        .with_context(|| a.scene.display().to_string())?;
     let json = a.out.join(format!("aliasing-{}.json", light.name()));
     let png = a.out.join(format!("aliasing-{}.png", light.name()));
     write_atomic(&json, &map.to_json()?)
