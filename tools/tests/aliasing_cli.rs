@@ -66,9 +66,10 @@ fn identical_rooms_far_apart_are_each_others_look_alikes_and_files_reproduce() {
     }
     // The hall points, 2 m apart, look most like a neighbour; the twins have none within
     // 5 m.
-    for i in 1..4 {
-        assert!(nearest(i)["distance_m"].as_f64().unwrap() <= 4.0);
-        assert_eq!(points[i]["nearest_near"], *nearest(i));
+    for p in &points[1..4] {
+        let first = &p["look_alikes"][0];
+        assert!(first["distance_m"].as_f64().unwrap() <= 4.0, "{p}");
+        assert_eq!(p["nearest_near"], *first);
     }
     assert!(points[0]["nearest_near"].is_null() && points[4]["nearest_near"].is_null());
     assert_eq!(map["summary"]["far"], serde_json::json!([0, 4]));

@@ -79,6 +79,9 @@ impl DistanceScale {
     }
 }
 
+/// A link on the plan: a point, its nearest look-alike (metres) and their floor distance.
+type Link = ((f32, f32), (f32, f32), f64);
+
 /// Pixels per metre of the figure, at least.
 const PX_PER_M: f32 = 20.0;
 /// Height of the plan, at least, in pixels: room for the legend.
@@ -106,7 +109,7 @@ pub fn draw_png(scene: &Scene, map: &AliasingMap) -> Result<Vec<u8>> {
             .map(|p| (p.x_m as f32, p.y_m as f32))
     };
     // Nearest first, so that the far lines lie on top.
-    let mut links: Vec<((f32, f32), (f32, f32), f64)> = map
+    let mut links: Vec<Link> = map
         .points
         .iter()
         .filter_map(|p| {
