@@ -13,6 +13,7 @@ pub mod methods;
 pub mod metrics;
 pub mod model;
 pub mod nets;
+pub mod out_dir;
 pub mod paths;
 pub mod threads;
 pub mod train;

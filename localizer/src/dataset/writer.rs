@@ -3,7 +3,9 @@
 //! While writing, `.partial/` holds the manifest being written and one entry per finished
 //! record; `finish` writes `records.json` and then `manifest.json` (the completion mark) and
 //! removes `.partial/`. A writer opened on a directory with a `.partial/` of the same
-//! manifest continues after the last finished record.
+//! manifest continues after the last finished record whose files are all there, of the right
+//! size (a record whose RSSI file or photo strip was lost is written again); any other
+//! directory must be new or empty ([`crate::out_dir`]).
 
 use super::*;
 use crate::io::write_atomic;
@@ -34,6 +36,8 @@ impl DatasetWriter {
         }
         reader::validate_manifest(&manifest, &dir.join("manifest.json"))?;
         let partial = dir.join(".partial");
+        crate::out_dir::check_out_dir(dir, &crate::out_dir::DATASET)
+            .map_err(|m| DatasetError::new(dir, "", m))?;
         for sub in ["rssi", "images", ".partial"] {
             fs::create_dir_all(dir.join(sub)).map_err(|e| io(&dir.join(sub), e))?;
         }
@@ -56,7 +60,8 @@ impl DatasetWriter {
                     "holds an interrupted write of a different dataset (other manifest); remove it or choose another directory",
                 ));
             }
-            // Resume: keep the finished records 0, 1, 2, ... up to the first gap.
+            // Resume: keep the finished records 0, 1, 2, ... up to the first gap, a record
+            // whose data files are missing or cut short counting as one.
             loop {
                 let p = partial.join(format!("{:06}.json", entries.len()));
                 let Ok(text) = fs::read_to_string(&p) else {
@@ -65,6 +70,9 @@ impl DatasetWriter {
                 let Ok(e) = serde_json::from_str::<RecordEntry>(&text) else {
                     break;
                 };
+                if lost_file(dir, &manifest, &e).is_some() {
+                    break;
+                }
                 entries.push(e);
             }
         } else {
@@ -174,6 +182,17 @@ impl DatasetWriter {
         let io =
             |p: &Path, e: std::io::Error| DatasetError::new(p, "", format!("cannot write ({e})"));
         self.manifest.records = self.entries.len();
+        // The completion mark only over a dataset whose every record is there.
+        for e in &self.entries {
+            if let Some(lost) = lost_file(&self.dir, &self.manifest, e) {
+                return Err(DatasetError::new(
+                    &self.dir.join(lost),
+                    format!("records[{}]", e.id),
+                    "is missing or not of its record's size, so the dataset is left unfinished; \
+                     run the same command again to write that record anew",
+                ));
+            }
+        }
         let p = self.dir.join("records.json");
         write_atomic(&p, &to_json(&self.entries)).map_err(|e| io(&p, e))?;
         let p = self.dir.join("manifest.json");
@@ -182,6 +201,31 @@ impl DatasetWriter {
         fs::remove_dir_all(&partial).map_err(|e| io(&partial, e))?;
         Ok(())
     }
+}
+
+/// The data file of record `e` (in `dir`, of `manifest`) that is missing or not of the size
+/// the record says: the RSSI file must be `scans · K` little-endian i16, the photo strip a PNG
+/// of `photos · W × H`.
+fn lost_file<'a>(dir: &Path, manifest: &Manifest, e: &'a RecordEntry) -> Option<&'a str> {
+    let rssi_len = (e.scans * manifest.k() * 2) as u64;
+    let rssi_ok = crate::paths::file_inside(dir, &e.rssi_file)
+        .ok()
+        .and_then(|p| fs::metadata(p).ok())
+        .is_some_and(|m| m.len() == rssi_len);
+    if !rssi_ok {
+        return Some(&e.rssi_file);
+    }
+    if let (Some(name), Some(spec)) = (&e.image_file, manifest.image) {
+        let want = (spec.width * e.photo_yaw_rad.len() as u32, spec.height);
+        let ok = crate::paths::file_inside(dir, name)
+            .ok()
+            .and_then(|p| image::image_dimensions(p).ok())
+            .is_some_and(|d| d == want);
+        if !ok {
+            return Some(name);
+        }
+    }
+    None
 }
 
 fn to_json<T: serde::Serialize>(v: &T) -> Vec<u8> {

@@ -122,12 +122,15 @@ impl EstimatesFile {
 }
 
 /// Writes `metrics.json` (indented, for people) and `estimates.json` (compact: columns of
-/// thousands of numbers, for plots) into `dir` (created if missing), atomically.
+/// thousands of numbers, for plots) into `dir` (created if missing), atomically; refuses a
+/// `dir` that is neither new, empty nor an evaluation of wivi's ([`crate::out_dir`]).
 pub fn write_report(
     dir: &Path,
     metrics: &MetricsFile,
     estimates: &EstimatesFile,
 ) -> std::io::Result<()> {
+    crate::out_dir::check_out_dir(dir, &crate::out_dir::EVALUATION)
+        .map_err(|m| std::io::Error::other(format!("{}: {m}", dir.display())))?;
     std::fs::create_dir_all(dir)?;
     let json = |bytes: serde_json::Result<Vec<u8>>| {
         let mut out = bytes.expect("report types always serialize");

@@ -61,7 +61,8 @@ pub fn train(
 }
 
 /// Trains a model on the survey `data` (read from `dir`) and writes it into `out`, resuming
-/// an interrupted run of the same plan there; refuses a directory that holds a model.
+/// an interrupted run of the same plan there; refuses a directory that holds a model, and
+/// one that is neither new, empty nor an interrupted training ([`crate::out_dir`]).
 pub fn train_into(
     data: &Dataset,
     dir: &Path,
@@ -77,6 +78,8 @@ pub fn train_into(
         )
         .into());
     }
+    crate::out_dir::check_out_dir(out, &crate::out_dir::MODEL)
+        .map_err(|m| ModelError::new(out, "", m))?;
     run(data, dir, Some(out), settings, progress)
 }
 

@@ -13,6 +13,7 @@ use wivi_localizer::methods::{
     self, Available, Fingerprints, NamedMethod, PhotoIndex, DEFAULT_BLOCKS, DEFAULT_FLOOR_DBM,
 };
 use wivi_localizer::model::Model;
+use wivi_localizer::out_dir::{check_apart, check_out_dir, EVALUATION};
 use wivi_localizer::{Dataset, Likelihoods};
 
 /// Arguments of `wivi test`.
@@ -75,6 +76,19 @@ pub fn evaluate_args(args: &TestArgs) -> Result<TestOutcome> {
     if !(floor.is_finite() && (-200.0..=0.0).contains(&floor)) {
         anyhow::bail!("--knn-floor-dbm must be a level in -200…0 dBm, is {floor}");
     }
+    let inputs = [
+        (Some(&args.data), "the query dataset"),
+        (args.model.as_ref(), "the model"),
+        (args.survey.as_ref(), "the survey dataset"),
+    ];
+    for (input, what) in inputs {
+        if let Some(input) = input {
+            check_apart(&args.out, input, what).map_err(anyhow::Error::msg)?;
+        }
+    }
+    // Refused before the evaluation, not after it.
+    check_out_dir(&args.out, &EVALUATION)
+        .map_err(|m| anyhow::anyhow!("{}: {m}", args.out.display()))?;
     let queries = Dataset::read(&args.data)
         .with_context(|| format!("cannot read the query dataset {}", args.data.display()))?;
     let survey = match &args.survey {

@@ -4,6 +4,7 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wivi_localizer::features::{FeatureSettings, Padding, Standardize, DEFAULT_FLOOR_DBM};
+use wivi_localizer::out_dir::check_apart;
 use wivi_localizer::train::{
     train_into, Progress, Recipe, RecipeOverrides, Selection, TrainSettings, DEFAULT_MAX_APS,
     DEFAULT_PAIRS_PER_POINT, DEFAULT_PHOTOS_PER_QUERY, DEFAULT_SCANS_PER_QUERY,
@@ -328,6 +329,7 @@ pub fn run(args: TrainArgs) -> Result<()> {
         };
         anyhow::bail!("--{flag} {msg}");
     }
+    check_apart(&args.out, &args.data, "the survey dataset").map_err(anyhow::Error::msg)?;
     let data = Dataset::read(&args.data)
         .with_context(|| format!("cannot train on {}", args.data.display()))?;
     println!("{}: {}", args.data.display(), data.summary());

@@ -16,14 +16,14 @@ mod console;
 pub mod stages;
 
 pub use console::Console;
-pub use stages::same_experiment;
 
 use crate::cmd::test::{evaluate_dataset, TestOutcome};
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use wivi_localizer::methods::{Fingerprints, PhotoIndex, DEFAULT_BLOCKS, DEFAULT_FLOOR_DBM};
 use wivi_localizer::model::Model;
+use wivi_localizer::out_dir::{self, OutputKind};
 use wivi_localizer::train::TrainSettings;
 use wivi_localizer::Dataset;
 use wivi_sim::scenario::Scenario;
@@ -66,6 +66,30 @@ impl RunLayout {
         self.root.join("sweep")
     }
 }
+
+/// The directories of a run's stages.
+const STAGES: [&str; 6] = ["survey", "model", "test", "results", "report", "sweep"];
+
+/// A run directory: wivi's own when it holds nothing but its stages' directories (each then
+/// checked as the output of its stage).
+const RUN: OutputKind = OutputKind {
+    name: "run directory",
+    is_own: |d| {
+        std::fs::read_dir(d).is_ok_and(|entries| {
+            entries.flatten().all(|e| {
+                let name = e.file_name().to_string_lossy().to_string();
+                wivi_localizer::io::is_temporary(&name)
+                    || (STAGES.contains(&name.as_str()) && e.path().is_dir())
+            })
+        })
+    },
+    writes: &[
+        "survey/manifest.json",
+        "model/model.json",
+        "report/metrics.json",
+        "report/report.md",
+    ],
+};
 
 /// The directory a run of `scenario` goes to by default: `runs/NAME-SEED`.
 pub fn default_out(scenario: &Scenario) -> PathBuf {
@@ -146,8 +170,30 @@ impl Experiment {
         }
     }
 
+    /// Refuses a run directory, or a stage's directory in it, that holds something other
+    /// than wivi's output of that stage ([`wivi_localizer::out_dir`]), before anything is
+    /// written.
+    pub fn check_dirs(&self) -> Result<()> {
+        let l = &self.layout;
+        let mut dirs = vec![
+            (l.root.clone(), &RUN),
+            (l.survey(), &out_dir::DATASET),
+            (l.model(), &out_dir::MODEL),
+            (l.report(), &out_dir::EVALUATION),
+        ];
+        for day in self.scenario.test_days() {
+            dirs.push((l.test(&day.name), &out_dir::DATASET));
+            dirs.push((l.results(&day.name), &out_dir::EVALUATION));
+        }
+        for (dir, kind) in dirs {
+            out_dir::check_out_dir(&dir, kind).map_err(|m| anyhow!("{}: {m}", dir.display()))?;
+        }
+        Ok(())
+    }
+
     /// Survey and training, each kept from an earlier run when finished there.
     pub fn train(&self, console: &Console, times: &mut StageTimes) -> Result<Trained> {
+        self.check_dirs()?;
         let t = Instant::now();
         let survey = stages::survey(self, console)?;
         times.add("survey", t);
