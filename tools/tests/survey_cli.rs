@@ -44,6 +44,42 @@ fn finished_records(dir: &Path) -> usize {
         .unwrap_or(0)
 }
 
+/// Starts `wivi survey` of `scenario` into `out` and kills it (SIGKILL) once at least two
+/// records are written, before the dataset is finished; the records written.
+fn interrupted_survey(scenario: &Path, out: &Path) -> usize {
+    interrupted(&["survey"], scenario, out)
+}
+
+/// [`interrupted_survey`] for the command `args` (`["collect", "--day", "day90"]`).
+fn interrupted(args: &[&str], scenario: &Path, out: &Path) -> usize {
+    let mut child = wivi()
+        .args(args)
+        .args(["--quiet", "--scenario"])
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while finished_records(out) < 2 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before it could be killed"
+        );
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no record written"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!out.join("manifest.json").exists());
+    finished_records(out)
+}
+
 #[test]
 fn a_killed_survey_resumes_to_the_same_bytes_as_an_uninterrupted_one() {
     let tmp = tempfile::tempdir().unwrap();
@@ -63,32 +99,8 @@ fn a_killed_survey_resumes_to_the_same_bytes_as_an_uninterrupted_one() {
     assert_eq!(records, 7);
 
     // Start again elsewhere, kill it once some records are written but not all.
-    let mut child = wivi()
-        .args(["survey", "--quiet", "--scenario"])
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&cut)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while finished_records(&cut) < 2 {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "finished before it could be killed"
-        );
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "no record written"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.kill().unwrap();
-    child.wait().unwrap();
-    let left = finished_records(&cut);
+    let left = interrupted_survey(&scenario, &cut);
     assert!(left < records, "killed too late ({left} records)");
-    assert!(!cut.join("manifest.json").exists());
     // An interrupted dataset is refused by readers.
     let check = wivi()
         .args(["dataset", "check"])
@@ -238,4 +250,197 @@ fn run_refuses_scenario_and_day_names_that_would_leave_the_run_directory() {
             assert!(!Path::new("/tmp/wivi-escape-20240917").exists());
         }
     }
+}
+
+/// `wivi survey --scenario S --out D --quiet`.
+fn survey(scenario: &Path, out: &Path) -> std::process::Output {
+    wivi()
+        .args(["survey", "--quiet", "--scenario"])
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_survey_resumed_with_an_edited_scenario_is_refused_not_mixed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = small_scenario(tmp.path());
+    let cut = tmp.path().join("cut");
+    let left = interrupted_survey(&scenario, &cut);
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    // Fewer scans per point: the records of the killed run have 40, the rest would have 20.
+    let edited = tmp.path().join("edited.toml");
+    std::fs::write(
+        &edited,
+        text.replacen("scans_per_point = 40", "scans_per_point = 20", 1),
+    )
+    .unwrap();
+    let line = one_line_error(&survey(&edited, &cut));
+    assert!(
+        line.contains(&format!(
+            "{}: has another survey.scans_per_point than {}",
+            cut.join("scenario.toml").display(),
+            edited.display()
+        )),
+        "{line}"
+    );
+    assert!(line.contains("would mix the two"), "{line}");
+    // Nothing was added, and the copy still names what made the records.
+    assert_eq!(finished_records(&cut), left);
+    assert_eq!(
+        std::fs::read_to_string(cut.join("scenario.toml")).unwrap(),
+        text
+    );
+    // The same for a test run: fewer scans per request.
+    let q = tmp.path().join("q");
+    interrupted(&["collect", "--day", "day90"], &scenario, &q);
+    let fewer = tmp.path().join("fewer.toml");
+    std::fs::write(
+        &fewer,
+        text.replacen("scans_per_request = 10", "scans_per_request = 9", 1),
+    )
+    .unwrap();
+    let out = wivi()
+        .args(["collect", "--quiet", "--day", "day90", "--scenario"])
+        .arg(&fewer)
+        .arg("--out")
+        .arg(&q)
+        .output()
+        .unwrap();
+    let line = one_line_error(&out);
+    assert!(
+        line.contains("has another test.scans_per_request than"),
+        "{line}"
+    );
+    // An edit of the training table is not part of the recording: the survey resumes.
+    let train = tmp.path().join("train.toml");
+    std::fs::write(&train, text.replacen("epochs = 10", "epochs = 2", 1)).unwrap();
+    succeed(
+        wivi()
+            .args(["survey", "--quiet", "--scenario"])
+            .arg(&train)
+            .arg("--out")
+            .arg(&cut),
+    );
+    let check = wivi()
+        .args(["dataset", "check"])
+        .arg(&cut)
+        .output()
+        .unwrap();
+    assert!(check.status.success());
+}
+
+#[test]
+fn a_resume_redoes_a_record_whose_files_were_lost_before_marking_the_dataset_finished() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = small_scenario(tmp.path());
+    let cut = tmp.path().join("cut");
+    interrupted_survey(&scenario, &cut);
+    // Record 0's RSSI file deleted, record 1's photo strip cut short.
+    let rssi = cut.join("rssi/000000.i16");
+    let strip = cut.join("images/000001.png");
+    let (rssi_bytes, strip_bytes) = (
+        std::fs::read(&rssi).unwrap(),
+        std::fs::read(&strip).unwrap(),
+    );
+    std::fs::remove_file(&rssi).unwrap();
+    std::fs::write(&strip, &strip_bytes[..strip_bytes.len() / 2]).unwrap();
+    let out = survey(&scenario, &cut);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Both written anew, to the same bytes; the finished dataset passes its own check.
+    assert!(std::fs::read(&rssi).unwrap() == rssi_bytes);
+    assert!(std::fs::read(&strip).unwrap() == strip_bytes);
+    let check = wivi()
+        .args(["dataset", "check"])
+        .arg(&cut)
+        .output()
+        .unwrap();
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+}
+
+/// `small_scenario` on a copy of the scene in `dir` (`scene.toml` there), whose text is given
+/// back for edits.
+fn scenario_on_own_scene(dir: &Path) -> (std::path::PathBuf, std::path::PathBuf, String) {
+    let small = small_scenario(dir);
+    let scene_text =
+        std::fs::read_to_string(survey_common::repo().join("scenes/teaching-building.toml"))
+            .unwrap();
+    let scene = dir.join("my-scene.toml");
+    std::fs::write(&scene, &scene_text).unwrap();
+    let text = std::fs::read_to_string(&small).unwrap();
+    let line = text.lines().find(|l| l.starts_with("scene = ")).unwrap();
+    let own = text.replacen(
+        line,
+        &format!("scene = {:?}", scene.display().to_string()),
+        1,
+    );
+    let path = dir.join("own.toml");
+    std::fs::write(&path, own).unwrap();
+    (path, scene, scene_text)
+}
+
+#[test]
+fn run_refuses_to_keep_a_survey_recorded_on_a_scene_edited_since() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (scenario, scene, scene_text) = scenario_on_own_scene(tmp.path());
+    let run = tmp.path().join("run");
+    // The run's survey stage, finished (what `wivi run` records there, made by `survey`).
+    succeed(
+        wivi()
+            .args(["survey", "--quiet", "--scenario"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(run.join("survey")),
+    );
+    let run_cmd = || {
+        wivi()
+            .args(["run", "--quiet", "--scenario"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(&run)
+            .output()
+            .unwrap()
+    };
+    // An AP at −30 dBm instead of 17 dBm: the survey is not this scene's any more.
+    let from = "tx_2g4_dbm = 17";
+    assert!(scene_text.contains(from));
+    std::fs::write(&scene, scene_text.replacen(from, "tx_2g4_dbm = -30", 1)).unwrap();
+    let line = one_line_error(&run_cmd());
+    let copy = run.join("survey/scene.toml");
+    assert!(
+        line.contains(&format!(
+            "{}: is another scene than {}",
+            copy.display(),
+            scene.display()
+        )),
+        "{line}"
+    );
+    assert!(!run.join("model").exists());
+    // A survey of an older wivi, without the scene copy: whether the scene changed is unknown.
+    std::fs::remove_file(&copy).unwrap();
+    let line = one_line_error(&run_cmd());
+    assert!(
+        line.contains(&format!("{}: is missing (a wivi older", copy.display())),
+        "{line}"
+    );
+    // The survey removed as told, a model left beside it: trained on the survey that is gone.
+    std::fs::remove_dir_all(run.join("survey")).unwrap();
+    std::fs::create_dir_all(run.join("model/.partial")).unwrap();
+    std::fs::write(run.join("model/.partial/plan.json"), b"{}").unwrap();
+    let line = one_line_error(&run_cmd());
+    assert!(
+        line.contains("model holds a model trained on a survey that"),
+        "{line}"
+    );
+    assert!(!run.join("survey").exists());
 }

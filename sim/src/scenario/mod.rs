@@ -68,6 +68,8 @@ pub struct Scenario {
     pub seeds: Seeds,
     /// The scenario file's bytes (copied beside each dataset it makes).
     pub source: String,
+    /// The scene file's bytes (copied beside each dataset it makes, with the scenario's).
+    pub scene_source: String,
 }
 
 impl Scenario {
@@ -88,7 +90,14 @@ impl Scenario {
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let scene_path = base.join(&file.scene);
-        let scene = Scene::load(&scene_path).map_err(|e| err("scene", e.to_string()))?;
+        let scene_source = std::fs::read_to_string(&scene_path).map_err(|e| {
+            err(
+                "scene",
+                format!("{}: cannot read the file ({e})", scene_path.display()),
+            )
+        })?;
+        let scene =
+            Scene::parse(&scene_source, &scene_path).map_err(|e| err("scene", e.to_string()))?;
         let scenario = Scenario {
             seeds: file.seeds.resolve(),
             file,
@@ -96,6 +105,7 @@ impl Scenario {
             scene_path,
             scene,
             source: source.to_string(),
+            scene_source,
         };
         scenario.validate()?;
         Ok(scenario)

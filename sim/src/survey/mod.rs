@@ -3,6 +3,7 @@
 //! radio, the camera and the people at those instants and writes the dataset.
 
 mod error;
+mod inputs;
 mod plan;
 mod recorder;
 mod sensors;
@@ -12,8 +13,9 @@ mod test_protocol;
 mod visibility;
 
 pub use error::RunError;
+pub use inputs::{check_recording, same_recording, same_scene, SCENARIO_COPY, SCENE_COPY};
 pub use plan::{RecordPlan, RunPlan};
-pub use recorder::{record_survey, record_test, Progress, RunSummary, SCENARIO_COPY};
+pub use recorder::{record_survey, record_test, Progress, RunSummary};
 pub use sensors::{render_shots, DaySensors, Shot};
 pub use session::{standing_session, Session, Stance};
 pub use survey_protocol::plan_survey;

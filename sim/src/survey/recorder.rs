@@ -7,6 +7,7 @@
 //! Three threads share the work: the caller's renders the photos, one computes the scans,
 //! one assembles, encodes and writes the records in order.
 
+use super::inputs::{check_recording, SCENARIO_COPY, SCENE_COPY};
 use super::sensors::{render_shots, DaySensors};
 use super::{plan_survey, plan_test, RecordPlan, RunError, RunPlan};
 use crate::camera::Camera;
@@ -25,9 +26,6 @@ use wivi_localizer::dataset::{
     RssiMatrix, DEFAULT_NOT_HEARD, SCHEMA_VERSION,
 };
 use wivi_localizer::io::write_atomic;
-
-/// File beside the dataset that holds a copy of the scenario it was made from.
-pub const SCENARIO_COPY: &str = "scenario.toml";
 
 /// How far a run has got.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -117,13 +115,20 @@ fn record_day(
         plan.records.len(),
     );
     let mut writer = DatasetWriter::create(out, manifest)?;
-    write_atomic(&out.join(SCENARIO_COPY), scenario.source.as_bytes()).map_err(|e| {
-        wivi_localizer::dataset::DatasetError::new(
-            &out.join(SCENARIO_COPY),
-            "",
-            format!("cannot write ({e})"),
-        )
-    })?;
+    // Records of an interrupted run are kept only for the same recording: an edited
+    // scenario (`scans_per_point`) or scene (an AP's power) would mix two in one dataset.
+    if writer.done() > 0 {
+        check_recording(out, scenario, &day.name, kind == DatasetKind::Survey)?;
+    }
+    for (name, text) in [
+        (SCENARIO_COPY, &scenario.source),
+        (SCENE_COPY, &scenario.scene_source),
+    ] {
+        let p = out.join(name);
+        write_atomic(&p, text.as_bytes()).map_err(|e| {
+            wivi_localizer::dataset::DatasetError::new(&p, "", format!("cannot write ({e})"))
+        })?;
+    }
     let resumed = writer.done();
     let t0 = day.start_s().unwrap_or(0.0);
     let summary = RunSummary {
