@@ -172,6 +172,45 @@ fn an_interrupted_write_resumes_after_its_last_record() {
     assert!(err.to_string().contains("different dataset"), "{err}");
 }
 
+#[test]
+fn a_resume_writes_a_lost_record_again_and_finish_refuses_a_dataset_missing_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let m = manifest(DatasetKind::Survey, 5, true);
+    let mut w = DatasetWriter::create(tmp.path(), m.clone()).unwrap();
+    for id in 0..3 {
+        w.write(&record(id, 5, 12, 4)).unwrap();
+    }
+    drop(w); // interrupted
+             // Record 1's photo strip cut short: records 1 and 2 are written again.
+    let strip = tmp.path().join("images/000001.png");
+    let bytes = fs::read(&strip).unwrap();
+    fs::write(&strip, &bytes[..bytes.len() / 2]).unwrap();
+    let w = DatasetWriter::create(tmp.path(), m.clone()).unwrap();
+    assert_eq!(w.done(), 1);
+    drop(w);
+    // Record 0's RSSI file lost while finishing: no completion mark over it.
+    let mut w = DatasetWriter::create(tmp.path(), m.clone()).unwrap();
+    for id in 1..3 {
+        w.write(&record(id, 5, 12, 4)).unwrap();
+    }
+    let rssi = tmp.path().join("rssi/000000.i16");
+    fs::remove_file(&rssi).unwrap();
+    let err = w.finish().unwrap_err().to_string();
+    assert!(
+        err.contains(&format!("{}: records[0]: is missing", rssi.display())),
+        "{err}"
+    );
+    assert!(!tmp.path().join("manifest.json").exists());
+    // The next run writes it again and finishes.
+    let mut w = DatasetWriter::create(tmp.path(), m.clone()).unwrap();
+    assert_eq!(w.done(), 0);
+    for id in 0..3 {
+        w.write(&record(id, 5, 12, 4)).unwrap();
+    }
+    w.finish().unwrap();
+    assert_eq!(Dataset::read(tmp.path()).unwrap().records.len(), 3);
+}
+
 /// Writes the sample, breaks it with `corrupt`, and returns the reader's message.
 fn broken(corrupt: impl FnOnce(&Path)) -> String {
     let tmp = tempfile::tempdir().unwrap();

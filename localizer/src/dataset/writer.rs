@@ -204,8 +204,8 @@ impl DatasetWriter {
 }
 
 /// The data file of record `e` (in `dir`, of `manifest`) that is missing or not of the size
-/// the record says: the RSSI file must be `scans · K` little-endian i16, the photo strip a PNG
-/// of `photos · W × H`.
+/// the record says: the RSSI file must be `scans · K` little-endian i16, the photo strip a
+/// whole PNG of `photos · W × H`.
 fn lost_file<'a>(dir: &Path, manifest: &Manifest, e: &'a RecordEntry) -> Option<&'a str> {
     let rssi_len = (e.scans * manifest.k() * 2) as u64;
     let rssi_ok = crate::paths::file_inside(dir, &e.rssi_file)
@@ -219,13 +219,26 @@ fn lost_file<'a>(dir: &Path, manifest: &Manifest, e: &'a RecordEntry) -> Option<
         let want = (spec.width * e.photo_yaw_rad.len() as u32, spec.height);
         let ok = crate::paths::file_inside(dir, name)
             .ok()
-            .and_then(|p| image::image_dimensions(p).ok())
-            .is_some_and(|d| d == want);
+            .is_some_and(|p| image::image_dimensions(&p).ok() == Some(want) && png_ends(&p));
         if !ok {
             return Some(name);
         }
     }
     None
+}
+
+/// Whether the file at `path` ends with a PNG's closing `IEND` chunk (a strip cut short does
+/// not), read without decoding the image.
+fn png_ends(path: &Path) -> bool {
+    use std::io::{Read, Seek, SeekFrom};
+    const IEND: [u8; 12] = [0, 0, 0, 0, b'I', b'E', b'N', b'D', 0xAE, 0x42, 0x60, 0x82];
+    let mut tail = [0u8; 12];
+    fs::File::open(path)
+        .and_then(|mut f| {
+            f.seek(SeekFrom::End(-12))?;
+            f.read_exact(&mut tail)
+        })
+        .is_ok_and(|_| tail == IEND)
 }
 
 fn to_json<T: serde::Serialize>(v: &T) -> Vec<u8> {
