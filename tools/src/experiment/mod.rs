@@ -1,7 +1,10 @@
 //! The paper's experiment end to end in one directory, stage by stage: the survey on the
 //! survey day, training, the test run on each test day, every method evaluated, the report.
 //! Each stage's output is kept; a rerun in the same directory skips the finished stages and
-//! resumes an interrupted one (the recorder and the training resume to the same bytes).
+//! resumes an interrupted one (the recorder and the training resume to the same bytes). A
+//! recording is kept only when its `scenario.toml` and `scene.toml` copies describe the same
+//! recording; the run directory and each stage's directory must be new, empty or that
+//! stage's own output (scenarios/README.md, "Where wivi writes, and what a resume keeps").
 //!
 //! ```text
 //! OUT/survey/            survey dataset (the survey day)
