@@ -51,14 +51,8 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    // What Unix tools do when the reader of their output goes away (`wivi dataset check D |
-    // head -1`): end quietly, killed by SIGPIPE, instead of the Rust runtime's ignored signal
-    // and a panic on the next print.
-    #[cfg(unix)]
-    // SAFETY: called first thing, before any thread exists; SIG_DFL is a valid disposition.
-    unsafe {
-        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
-    }
+    // Before any thread exists.
+    wivi::end_on_closed_stdout();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
