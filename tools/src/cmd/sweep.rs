@@ -2,19 +2,22 @@
 //! every method after reconfiguring a share of the APs at random (`--ap-change`), or after
 //! one kind of change at a time, each over its own levels (`--remove`, `--move`,
 //! `--replace`, `--power`, `--light`, `--people`), over several seeds. The sweeps themselves
-//! are documented in `crate::sweep`.
+//! are documented in `crate::sweep`. `--shard I/N` runs one of N parts of the sweep and
+//! `wivi sweep merge DIR` gathers the parts (`crate::sweep::shard`; `deploy/slurm/`).
 
 use crate::cmd::run::{DEFAULT_SCENARIO, QUICK_SCENARIO};
 use crate::experiment::{default_out, Console, Experiment};
+use crate::sweep::jobs::SweepKey;
 use crate::sweep::kinds::{ChangeKind, KindLevels};
 use crate::sweep::kinds_plot::KIND_METHODS;
+use crate::sweep::shard::{merge, run_shard, train_locked, Shard};
 use crate::sweep::{
-    format_kinds, format_sweep, plot::SWEEP_METHODS, run_sweep, SweepSpec, KINDS_FIGURE,
+    format_kinds, format_sweep, plot::SWEEP_METHODS, run_sweep, SweepFile, SweepSpec, KINDS_FIGURE,
     SHARE_FIGURE,
 };
 use anyhow::{bail, Result};
-use clap::Args;
-use std::path::PathBuf;
+use clap::{Args, Subcommand};
+use std::path::{Path, PathBuf};
 use wivi_sim::scenario::Scenario;
 
 /// The share sweep's shares when neither `--ap-change` nor a kind flag is given.
@@ -32,8 +35,16 @@ superset of a smaller one. Output in RUN/sweep/: sweep.json (every point, per me
 the RMSE mean/std/min/max and the mean/std share of errors <= 2 m), sweep.png (the share \
 sweep), sweep-kinds.png (one column per kind: RMSE and <= 2 m share, mean +- std).
 
-Example: wivi sweep --quick --remove 0,1,2 --light day,night --seeds 2")]
+Example: wivi sweep --quick --remove 0,1,2 --light day,night --seeds 2
+
+Sharded (on a cluster, deploy/slurm/README.md): the same flags and --out on every shard, \
+--shard I/N for I = 1..N (each resumable), then `wivi sweep merge RUN/sweep`, which writes \
+the sweep.json and figures the unsharded sweep writes, byte for byte.")]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct SweepArgs {
+    /// `merge`: gather the shards of a sweep.
+    #[command(subcommand)]
+    pub action: Option<SweepCmd>,
     /// The scenario file [default: scenarios/three-months.toml; with --quick:
     /// scenarios/quick.toml].
     #[arg(long)]
@@ -89,6 +100,37 @@ pub struct SweepArgs {
     /// No stage lines or progress bars (the tables are still printed).
     #[arg(long)]
     pub quiet: bool,
+    /// Run only the I-th of N equal parts of the sweep's points (I = 1..N; every N-th point
+    /// in the sweep's fixed order), into RUN/sweep/shard-I-of-N.json, resuming what an
+    /// earlier run of it finished; the survey and training are done once, by the first shard
+    /// to need them, the others waiting; `wivi sweep merge` gathers the parts [default: the
+    /// whole sweep].
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Only the survey and training every point needs (kept when finished), then stop: the job
+    /// a cluster runs before the shards.
+    #[arg(long, conflicts_with = "shard")]
+    pub train_only: bool,
+}
+
+/// `wivi sweep`'s subcommands.
+#[derive(Subcommand, Debug, Clone)]
+pub enum SweepCmd {
+    /// Gather the shards of a sweep (RUN/sweep/shard-I-of-N.json) into the sweep.json,
+    /// sweep.png and sweep-kinds.png an unsharded run writes, byte for byte.
+    Merge(MergeArgs),
+}
+
+/// Arguments of `wivi sweep merge`.
+#[derive(Args, Debug, Clone)]
+pub struct MergeArgs {
+    /// The sweep directory the shards wrote into: RUN/sweep of their --out RUN (a run
+    /// directory holding sweep/ is taken for its sweep/).
+    pub dir: PathBuf,
+    /// Merge even with shards missing or unfinished: sweep.json then has a "partial" entry
+    /// naming them and the figures' titles say PARTIAL [default: refuse].
+    #[arg(long)]
+    pub partial: bool,
 }
 
 impl SweepArgs {
@@ -142,6 +184,10 @@ impl SweepArgs {
 
 /// Runs `wivi sweep`.
 pub fn run(a: SweepArgs) -> Result<()> {
+    if let Some(SweepCmd::Merge(m)) = &a.action {
+        return run_merge(m);
+    }
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
     let spec = a.spec()?;
     let path = match (&a.scenario, a.quick) {
         (Some(p), _) => p.clone(),
@@ -151,19 +197,73 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let scenario = Scenario::load(&path)?;
     let out = a.out.clone().unwrap_or_else(|| default_out(&scenario));
     let exp = Experiment::new(scenario, &out);
-    let file = run_sweep(&exp, &spec, &Console { quiet: a.quiet })?;
-    let dir = exp.layout.sweep();
+    let console = Console { quiet: a.quiet };
+    if a.train_only {
+        SweepKey::new(&exp, &spec)?;
+        train_locked(&exp, &console)?;
+        println!(
+            "survey and model ready in {} and {}",
+            exp.layout.survey().display(),
+            exp.layout.model().display()
+        );
+        return Ok(());
+    }
+    if let Some(shard) = shard {
+        let o = run_shard(&exp, &spec, shard, &console)?;
+        println!(
+            "shard {}/{}: {} of the sweep's {} points ({} kept from an earlier run); wrote {}",
+            shard.index,
+            shard.count,
+            o.jobs,
+            o.total,
+            o.kept,
+            o.path.display()
+        );
+        return Ok(());
+    }
+    let file = run_sweep(&exp, &spec, &console)?;
+    print_sweep(&exp.layout.sweep(), &file);
+    Ok(())
+}
+
+/// Runs `wivi sweep merge`.
+fn run_merge(m: &MergeArgs) -> Result<()> {
+    let nested = m.dir.join("sweep");
+    let dir = match has_shards(&m.dir) || !has_shards(&nested) {
+        true => m.dir.clone(),
+        false => nested,
+    };
+    let file = merge(&dir, m.partial)?;
+    print_sweep(&dir, &file);
+    Ok(())
+}
+
+/// Whether `dir` holds a file named like a shard's.
+fn has_shards(dir: &Path) -> bool {
+    std::fs::read_dir(dir).is_ok_and(|entries| {
+        entries.flatten().any(|e| {
+            let n = e.file_name().to_string_lossy().into_owned();
+            n.starts_with("shard-") && n.ends_with(".json")
+        })
+    })
+}
+
+/// The tables of `file` and the files written into the sweep directory `dir`.
+fn print_sweep(dir: &Path, file: &SweepFile) {
     let mut wrote = vec![dir.join("sweep.json")];
     if !file.fractions.is_empty() {
-        print!("{}", format_sweep(&file, &SWEEP_METHODS));
+        print!("{}", format_sweep(file, &SWEEP_METHODS));
         wrote.push(dir.join(SHARE_FIGURE));
     }
     if !file.kinds.is_empty() {
         if !file.fractions.is_empty() {
             println!();
         }
-        print!("{}", format_kinds(&file, &KIND_METHODS));
+        print!("{}", format_kinds(file, &KIND_METHODS));
         wrote.push(dir.join(KINDS_FIGURE));
+    }
+    if let Some(p) = &file.partial {
+        println!("{}", p.label());
     }
     let mut wrote: Vec<String> = wrote.iter().map(|p| p.display().to_string()).collect();
     let last = wrote.pop().unwrap_or_default();
@@ -171,5 +271,4 @@ pub fn run(a: SweepArgs) -> Result<()> {
         true => println!("wrote {last}"),
         false => println!("wrote {} and {last}", wrote.join(", ")),
     }
-    Ok(())
 }

@@ -117,7 +117,7 @@ impl Level {
 }
 
 /// One kind and the levels it is swept over, in order.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KindLevels {
     /// The kind.
     pub kind: ChangeKind,
@@ -323,44 +323,43 @@ pub fn point_dir(day: &str, kind: ChangeKind, level: Level, seed_index: usize) -
     format!("{day}-{}{}-seed{seed_index}", kind.name(), level.slug())
 }
 
-/// Sweeps `sweep` on `day` of `exp` with `trained`, each point's test run recorded (or
-/// kept) under `dir`.
-pub fn run_kind(
+/// One point of a kind sweep on `day` of `exp` with `trained`: `level` of `kind` at
+/// `seed_index`, its test run recorded (or kept) under `dir`.
+pub fn kind_point(
     (exp, trained): (&Experiment, &Trained),
-    day: &str,
-    dir: &Path,
-    sweep: &KindLevels,
+    (day, dir): (&str, &Path),
+    (kind, level): (ChangeKind, Level),
+    seed_index: usize,
     settings: &PointSettings,
     console: &Console,
-) -> Result<KindSweep> {
+) -> Result<KindPoint> {
+    let (v, changes) = kind_variant(&exp.scenario, day, (kind, level), seed_index, settings)?;
+    let qdir = dir.join(point_dir(day, kind, level, seed_index));
+    let queries = stages::query(&v, day, &qdir, console)?;
+    let outcome = exp.evaluate(trained, &queries, &qdir)?;
+    let d = v.day(day)?;
+    Ok(KindPoint {
+        level,
+        seed_index,
+        changes,
+        light: d.light,
+        people: d.people.count,
+        n_test: outcome.evaluation.n_test,
+        methods: outcome.metrics.methods,
+    })
+}
+
+/// The sweep of `sweep.kind` from its `points` (level by level, seed by seed; a partial
+/// sweep may lack some); `power_aps` is recorded for a power sweep.
+pub fn kind_sweep(sweep: &KindLevels, power_aps: usize, points: Vec<KindPoint>) -> KindSweep {
     let kind = sweep.kind;
-    let mut points = Vec::new();
-    for &level in &sweep.levels {
-        for seed_index in 0..settings.seeds {
-            let (v, changes) =
-                kind_variant(&exp.scenario, day, (kind, level), seed_index, settings)?;
-            let qdir = dir.join(point_dir(day, kind, level, seed_index));
-            let queries = stages::query(&v, day, &qdir, console)?;
-            let outcome = exp.evaluate(trained, &queries, &qdir)?;
-            let d = v.day(day)?;
-            points.push(KindPoint {
-                level,
-                seed_index,
-                changes,
-                light: d.light,
-                people: d.people.count,
-                n_test: outcome.evaluation.n_test,
-                methods: outcome.metrics.methods,
-            });
-        }
-    }
-    Ok(KindSweep {
+    KindSweep {
         kind,
         levels: sweep.levels.clone(),
-        power_aps: (kind == ChangeKind::Power).then_some(settings.power_aps),
+        power_aps: (kind == ChangeKind::Power).then_some(power_aps),
         summary: summarize_kind(&sweep.levels, &points),
         points,
-    })
+    }
 }
 
 #[cfg(test)]

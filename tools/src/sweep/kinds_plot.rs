@@ -45,7 +45,7 @@ pub fn kinds_figure(path: &Path, file: &SweepFile) -> Result<()> {
         "One change at a time from day \"{}\" without its AP changes — {}, {} physical APs, \
          {} seed(s) per level",
         file.day, file.scenario, file.n_aps, file.seeds
-    );
+    ) + &super::plot::partial_suffix(file);
     render_png(path, (width, 860), |root| {
         let area = root.titled(&title, (FAMILY, 19)).map_err(plot_error)?;
         let (legend, body) = area.split_vertically(36);

@@ -40,26 +40,33 @@
 //!
 //! With a kind flag the share sweep runs only when `--ap-change` is given too; without one
 //! it runs with its default shares.
+//!
+//! **Shards** (`--shard I/N`, then `wivi sweep merge`): the sweep's points in one fixed order
+//! (module [`jobs`]), shard I running every N-th, each resumable; the merge writes the
+//! `sweep.json` and figures an unsharded run writes, byte for byte (module [`shard`]).
 
+pub mod jobs;
 pub mod kinds;
 pub mod kinds_plot;
 pub mod plot;
+pub mod shard;
 pub mod stats;
 pub mod table;
 
 pub use stats::summarize;
 pub use table::{format_kinds, format_sweep};
 
-use crate::experiment::{stages, Console, Experiment, Trained};
+use crate::experiment::{Console, Experiment, Trained};
 use anyhow::{bail, Context, Result};
-use kinds::{default_power_aps, run_kind, KindLevels, KindSweep, PointSettings};
+use jobs::{assemble, run_job, SweepKey};
+use kinds::{default_power_aps, KindLevels, KindSweep};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 use wivi_localizer::io::write_atomic;
 use wivi_localizer::metrics::Summary;
-use wivi_sim::radio::{random_reconfiguration, ApChange};
-use wivi_sim::scenario::{RandomAps, Scenario, Seeds};
+use wivi_sim::radio::ApChange;
+use wivi_sim::scenario::{RandomAps, Scenario};
 use wivi_sim::seeds::sub_seed;
 
 /// What a sweep varies.
@@ -133,6 +140,36 @@ pub struct SweepFile {
     /// The kind sweeps, one kind at a time (absent when none ran).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub kinds: Vec<KindSweep>,
+    /// Set only by `wivi sweep merge --partial` when shards were missing: which ones.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub partial: Option<Partial>,
+}
+
+/// What a partial merge lacks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Partial {
+    /// The sweep's number of shards.
+    pub shards: usize,
+    /// The shards missing or unfinished, 1-based.
+    pub missing_shards: Vec<usize>,
+    /// Points of the sweep missing from this file.
+    pub missing_points: usize,
+    /// Points of the whole sweep.
+    pub total_points: usize,
+}
+
+impl Partial {
+    /// For figure titles and the terminal: "PARTIAL: 6 of 12 points, shards 2, 4 of 4 missing".
+    pub fn label(&self) -> String {
+        let list: Vec<String> = self.missing_shards.iter().map(|i| i.to_string()).collect();
+        format!(
+            "PARTIAL: {} of {} points, shard(s) {} of {} missing",
+            self.total_points - self.missing_points,
+            self.total_points,
+            list.join(", "),
+            self.shards
+        )
+    }
 }
 
 /// The scenario of one sweep point: `day` with its explicit AP changes replaced by a random
@@ -161,7 +198,7 @@ pub fn variant(
 }
 
 /// Directory name of a sweep point.
-fn point_dir(day: &str, fraction: f32, seed_index: usize) -> String {
+pub fn point_dir(day: &str, fraction: f32, seed_index: usize) -> String {
     format!("{day}-ap{fraction:.2}-seed{seed_index}")
 }
 
@@ -191,67 +228,33 @@ fn check(spec: &SweepSpec, n_aps: usize) -> Result<usize> {
 /// writes `sweep.json`, and `sweep.png` (the share sweep) and `sweep-kinds.png` (the kind
 /// sweeps) for the parts that ran, into the run's `sweep/`.
 pub fn run_sweep(exp: &Experiment, spec: &SweepSpec, console: &Console) -> Result<SweepFile> {
-    let sc = &exp.scenario;
-    let power_aps = check(spec, sc.scene.access_points.len())?;
-    let day = exp.main_test_day()?;
+    let key = SweepKey::new(exp, spec)?;
     let mut times = Default::default();
     let trained: Trained = exp.train(console, &mut times)?;
-    let dir = exp.layout.sweep();
-    let mut points = Vec::new();
-    for &fraction in &spec.fractions {
-        for seed_index in 0..spec.seeds {
-            let v = variant(sc, &day, fraction, spec.max_move_m, seed_index)?;
-            let qdir = dir.join(point_dir(&day, fraction, seed_index));
-            let queries = stages::query(&v, &day, &qdir, console)?;
-            let outcome = exp.evaluate(&trained, &queries, &qdir)?;
-            let changes = random_reconfiguration(
-                &sc.scene,
-                fraction,
-                spec.max_move_m,
-                Seeds::for_day(v.seeds.changes, &day),
-            );
-            points.push(SweepPoint {
-                fraction,
-                seed_index,
-                changes,
-                n_test: outcome.evaluation.n_test,
-                methods: outcome.metrics.methods,
-            });
-        }
-    }
-    let settings = PointSettings {
-        seeds: spec.seeds,
-        max_move_m: spec.max_move_m,
-        power_aps,
-    };
-    let kinds = spec
-        .kinds
+    let results = key
+        .jobs()
         .iter()
-        .map(|k| run_kind((exp, &trained), &day, &dir, k, &settings, console))
+        .map(|job| run_job((exp, &trained), &key, job, console).map(Some))
         .collect::<Result<Vec<_>>>()?;
-    let file = SweepFile {
-        scenario: sc.file.name.clone(),
-        seed: sc.seeds.master,
-        day: day.clone(),
-        n_aps: sc.scene.access_points.len(),
-        max_move_m: spec.max_move_m,
-        fractions: spec.fractions.clone(),
-        seeds: spec.seeds,
-        summary: summarize(&spec.fractions, &points),
-        points,
-        kinds,
-    };
-    let mut json = serde_json::to_vec_pretty(&file).context("cannot encode sweep.json")?;
+    let file = assemble(&key, &results, None);
+    write_sweep(&exp.layout.sweep(), &file)?;
+    Ok(file)
+}
+
+/// Writes `file` into the sweep directory `dir`: `sweep.json`, and the figures of the parts
+/// it has (a figure of a part it lacks, left by an earlier sweep, is removed).
+pub fn write_sweep(dir: &Path, file: &SweepFile) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut json = serde_json::to_vec_pretty(file).context("cannot encode sweep.json")?;
     json.push(b'\n');
     let path = dir.join("sweep.json");
     write_atomic(&path, &json).with_context(|| format!("cannot write {}", path.display()))?;
     draw_or_remove(&dir.join(SHARE_FIGURE), !file.fractions.is_empty(), |p| {
-        plot::sweep_figure(p, &file)
+        plot::sweep_figure(p, file)
     })?;
     draw_or_remove(&dir.join(KINDS_FIGURE), !file.kinds.is_empty(), |p| {
-        kinds_plot::kinds_figure(p, &file)
-    })?;
-    Ok(file)
+        kinds_plot::kinds_figure(p, file)
+    })
 }
 
 /// The share sweep's figure in the sweep directory.
@@ -277,7 +280,8 @@ fn draw_or_remove(path: &Path, made: bool, draw: impl FnOnce(&Path) -> Result<()
 mod variant_tests {
     use super::*;
     use std::path::PathBuf;
-    use wivi_sim::radio::apply_ap_changes;
+    use wivi_sim::radio::{apply_ap_changes, random_reconfiguration};
+    use wivi_sim::scenario::Seeds;
 
     #[test]
     fn a_sweep_day_has_exactly_the_changes_the_sweep_records() {

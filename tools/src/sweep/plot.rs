@@ -35,7 +35,7 @@ pub fn sweep_figure(path: &Path, file: &SweepFile) -> Result<()> {
     let title = format!(
         "RMSE against the share of the {} APs reconfigured — {}, day \"{}\", {} seed(s) per share",
         file.n_aps, file.scenario, file.day, file.seeds
-    );
+    ) + &partial_suffix(file);
     render_png(path, (1200, 700), |root| {
         let mut chart = ChartBuilder::on(root)
             .margin(16)
@@ -96,4 +96,11 @@ pub fn sweep_figure(path: &Path, file: &SweepFile) -> Result<()> {
             .draw()
             .map_err(plot_error)
     })
+}
+
+/// " — PARTIAL: …" after a figure's title when `file` is a partial merge, else nothing.
+pub fn partial_suffix(file: &SweepFile) -> String {
+    file.partial
+        .as_ref()
+        .map_or(String::new(), |p| format!(" — {}", p.label()))
 }
