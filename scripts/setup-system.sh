@@ -5,11 +5,13 @@
 #   libegl1, libegl-mesa0, libgl1-mesa-dri: OpenGL on EGL through llvmpipe, the camera's
 #   fallback backend (a test checks it renders what Vulkan renders);
 #   python3-numpy, python3-pil: for /usr/bin/python3 to run the dataset reader example of
-#   localizer/DATASET.md (a test runs it).
+#   localizer/DATASET.md (a test runs it);
+#   slurm-wlm, munge: a one-node Slurm for the sharded sweep's test (deploy/slurm/README.md;
+#   only the packages: the test starts its own daemons and stops them).
 # Installs nothing that is already there.
 set -euo pipefail
 need=()
-for pkg in libvulkan1 mesa-vulkan-drivers libegl1 libegl-mesa0 libgl1-mesa-dri python3-numpy python3-pil; do
+for pkg in libvulkan1 mesa-vulkan-drivers libegl1 libegl-mesa0 libgl1-mesa-dri python3-numpy python3-pil slurm-wlm munge; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then
