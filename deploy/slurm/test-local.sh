@@ -150,6 +150,10 @@ for f in sweep.json sweep.png sweep-kinds.png; do
   [ -e "$a" ] || [ -e "$b" ] || continue
   cmp "$a" "$b" || { echo "test-local.sh: the merged $f differs from the unsharded one" >&2; exit 1; }
 done
+for id in $train $array $merge; do
+  scontrol -o show job "$id" | awk '{ for (i = 1; i <= NF; i++) { split($i, kv, "="); f[kv[1]] = kv[2] }
+    printf "job %s%s: %s, %s\n", f["JobName"], (f["ArrayTaskId"] == "" ? "" : " " f["ArrayTaskId"]), f["JobState"], f["RunTime"] }'
+done
 points=$(python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(len(s["points"]) + sum(len(k["points"]) for k in s.get("kinds", [])))' "$tmp/unsharded/sweep/sweep.json")
 python3 - "$t0" "$t1" "$t2" "$t3" "$points" "$shards" "$threads" <<'PY'
 import sys

@@ -342,7 +342,7 @@ fn shards_of_two_sweeps_or_another_wivi_are_refused() {
             .unwrap(),
     );
     assert!(
-        line.contains("shard-1-of-3.json is a shard of another sweep (--seeds 3, not 2)"),
+        line.contains("shard-1-of-3.json is a shard of another sweep (--seeds 2, not 3)"),
         "{line}"
     );
     let line = one_line_error(
