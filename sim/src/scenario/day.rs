@@ -4,7 +4,7 @@ use crate::camera::{FurnitureMove, Light, PosterChange};
 use crate::geometry::point_in_polygon;
 use crate::people::PeopleSpec;
 use crate::radio::{apply_ap_changes, random_reconfiguration, ApChange};
-use crate::scene::Scene;
+use crate::scene::{furniture_placement_problem, Scene};
 use serde::{Deserialize, Serialize};
 
 /// Seconds in a day.
@@ -102,10 +102,10 @@ impl Day {
         }
         for (i, m) in c.furniture.iter().enumerate() {
             let field = |f: &str| format!("changes.furniture[{i}].{f}");
-            let Some(f) = out
+            let Some(index) = out
                 .furniture
-                .iter_mut()
-                .find(|f| f.id.as_deref() == Some(m.id.as_str()))
+                .iter()
+                .position(|f| f.id.as_deref() == Some(m.id.as_str()))
             else {
                 return Err((
                     field("id"),
@@ -121,8 +121,19 @@ impl Day {
                     format!("[{}, {}] is outside the floor outline", m.at[0], m.at[1]),
                 ));
             }
+            let f = &mut out.furniture[index];
             f.at = m.at;
             f.yaw_deg = m.yaw_deg;
+            // Held to the scene's own rule: inside the outline, clear of the walls.
+            if let Some(problem) = furniture_placement_problem(&out, index) {
+                return Err((
+                    field("at"),
+                    format!(
+                        "puts \"{}\" at [{}, {}], where {problem}",
+                        m.id, m.at[0], m.at[1]
+                    ),
+                ));
+            }
         }
         for (i, p) in c.posters.iter().enumerate() {
             let Some(poster) = out.posters.iter_mut().find(|q| q.id == p.id) else {

@@ -183,9 +183,7 @@ fn openings_on(scene: &Scene, a: [f32; 2], b: [f32; 2], thickness_m: f32) -> Vec
     let len = distance(a, b);
     let mut out = Vec::new();
     let mut add = |at: [f32; 2], width: f32, kind: OpeningKind| {
-        let (d, t) = point_segment_distance(at, a, b);
-        let s = t * len;
-        if d <= thickness_m / 2.0 + ON_WALL_TOLERANCE_M && t > 0.0 && t < 1.0 {
+        if let Some(s) = cut_at(at, a, b, thickness_m) {
             out.push(Opening {
                 s0: (s - width / 2.0).max(0.0),
                 s1: (s + width / 2.0).min(len),
@@ -198,6 +196,45 @@ fn openings_on(scene: &Scene, a: [f32; 2], b: [f32; 2], thickness_m: f32) -> Vec
     }
     for (i, w) in scene.windows.iter().enumerate() {
         add(w.at, w.width_m, OpeningKind::Window(i));
+    }
+    out
+}
+
+/// Where an opening centred at `at` cuts the segment `a`–`b` of a wall `thickness_m` thick,
+/// in metres from `a`: `None` when its centre is not on the segment.
+fn cut_at(at: [f32; 2], a: [f32; 2], b: [f32; 2], thickness_m: f32) -> Option<f32> {
+    let (d, t) = point_segment_distance(at, a, b);
+    (d <= thickness_m / 2.0 + ON_WALL_TOLERANCE_M && t > 0.0 && t < 1.0).then(|| t * distance(a, b))
+}
+
+/// A wall segment an opening is cut into.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cut {
+    /// Index into `Scene::walls`.
+    pub wall: usize,
+    /// Index into that wall's `segments()`.
+    pub segment: usize,
+    /// Where the opening's centre falls along the segment, in metres from its start.
+    pub s_m: f32,
+    /// Length of the segment, in metres.
+    pub length_m: f32,
+}
+
+/// Every wall segment that an opening centred at `at` is cut into, by the rule
+/// [`wall_blocks`] cuts with (one for a well-placed door or window).
+pub fn cuts_at(scene: &Scene, at: [f32; 2]) -> Vec<Cut> {
+    let mut out = Vec::new();
+    for (wall, w) in scene.walls.iter().enumerate() {
+        for (segment, (a, b)) in w.segments().into_iter().enumerate() {
+            if let Some(s_m) = cut_at(at, a, b, w.thickness_m) {
+                out.push(Cut {
+                    wall,
+                    segment,
+                    s_m,
+                    length_m: distance(a, b),
+                });
+            }
+        }
     }
     out
 }

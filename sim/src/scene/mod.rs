@@ -11,6 +11,7 @@ mod material;
 mod room;
 mod survey;
 mod validate;
+mod validate_layout;
 mod validate_world;
 mod wall;
 
@@ -20,6 +21,7 @@ pub use furniture::{Furniture, FurnitureKind, Repeat, Shape, ShapeKind};
 pub use material::{parse_hex_color, Appearance, Material, RadioLoss, Texture};
 pub use room::{Poster, Room, RoomKind};
 pub use survey::{grid_axis, SurveyArea, SurveyPoint, SurveySpec};
+pub use validate_layout::furniture_placement_problem;
 pub use validate_world::ROBOT_RADIUS_M;
 pub use wall::{Door, DoorState, Wall, Window};
 
@@ -93,6 +95,7 @@ impl Scene {
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let scene: Scene = toml::from_str(text).map_err(|e| toml_error(path, text, &e))?;
         validate::validate(&scene, path)?;
+        validate_layout::validate_layout(&scene, path)?;
         validate_world::validate_world(&scene, path)?;
         Ok(scene)
     }

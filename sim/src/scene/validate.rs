@@ -28,6 +28,7 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
         );
     }
     check_points(path, "outline", &scene.outline)?;
+    super::validate_layout::simple_polygon(path, "outline", &scene.outline)?;
     if polygon_signed_area(&scene.outline).abs() < 1.0 {
         return err("outline".into(), "encloses no area".into());
     }
@@ -100,6 +101,15 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
         positive(path, &format!("{field}.thickness_m"), w.thickness_m)?;
         if let Some(h) = w.height_m {
             positive(path, &format!("{field}.height_m"), h)?;
+            if h > scene.ceiling_height_m {
+                return err(
+                    format!("{field}.height_m"),
+                    format!(
+                        "a wall of {h} m is higher than the {} m ceiling",
+                        scene.ceiling_height_m
+                    ),
+                );
+            }
         }
         material(format!("{field}.material"), &w.material)?;
     }
@@ -143,6 +153,7 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
             );
         }
         check_points(path, &format!("{field}.polygon"), &r.polygon)?;
+        super::validate_layout::simple_polygon(path, &format!("{field}.polygon"), &r.polygon)?;
         material(format!("{field}.floor"), &r.floor)?;
         if let Some(m) = &r.wall_finish {
             material(format!("{field}.wall_finish"), m)?;
