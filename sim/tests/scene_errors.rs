@@ -36,6 +36,20 @@ const CASES: &[(&str, &str, &str)] = &[
     ("string_for_number", "line 26", "invalid type: string \"thin\", expected f32"),
     ("empty", "line 1", "missing field `name`"),
     ("not_utf8", "", "cannot read the file (stream did not contain valid UTF-8)"),
+    ("outline_bow_tie", "outline", "crosses itself: edges 0 ([0, 0] to [10, 6]) and 2 ([10, 0] to [0, 6]) meet (a polygon's edges may meet only at their shared corners)"),
+    ("outline_asymmetric_bow_tie", "outline", "crosses itself: edges 0 ([0, 0] to [10, 6]) and 2 ([10, 0] to [0, 5]) meet (a polygon's edges may meet only at their shared corners)"),
+    ("room_crosses_itself", "rooms[1] (\"North\").polygon", "crosses itself: edges 0 ([0, 3] to [10, 6]) and 2 ([10, 3] to [0, 6]) meet (a polygon's edges may meet only at their shared corners)"),
+    ("room_outside_outline", "rooms[0] (\"South\").polygon", "reaches outside the floor outline at [12, 0] (a room lies within the outline)"),
+    ("poster_on_no_wall", "posters[0] (\"P1\").at", "[5, 1.5] is on no wall's face (a poster hangs within 0.05 m of a wall's face)"),
+    ("poster_faces_into_wall", "posters[0] (\"P1\").facing_deg", "faces into walls[1] (\"partition\") at [8, 3.05]: a poster faces away from the wall it hangs on"),
+    ("furniture_outside_outline", "furniture[0] (\"lockers\").at", "the piece reaches outside the floor outline at [10.8, 2.775]"),
+    ("furniture_in_wall", "furniture[0] (\"lockers\").at", "the piece stands inside walls[1] (\"partition\") (it may touch a wall, not reach into it)"),
+    ("furniture_copy_in_wall", "furniture[0] (\"lockers\").repeat", "copy 3 at [9.76, 5.6]: the piece stands inside walls[0] (\"outer\") (it may touch a wall, not reach into it)"),
+    ("stacked_copies", "furniture[0] (\"lockers\").repeat.step_m", "stacks its 10000 copies into one another: neighbours along x are 0 m apart, closer than the piece's size (each step must be at least the piece's width or depth)"),
+    ("door_cuts_two_walls", "doors[1] (\"D2\").at", "[9.9, 3] lies on walls[0] (\"outer\") (segment 1) and on walls[1] (\"partition\"), so an opening would be cut into both (move it along its wall, away from the joint)"),
+    ("two_doors_one_spot", "doors[1] (\"D2\").at", "its opening at [5.2, 3] overlaps that of doors[0] (\"D1\") at [5, 3] in walls[1] (\"partition\")"),
+    ("window_overlaps_door", "windows[0] (\"W1\").at", "its opening at [5.5, 3] overlaps that of doors[0] (\"D1\") at [5, 3] in walls[1] (\"partition\")"),
+    ("wall_above_ceiling", "walls[1] (\"partition\").height_m", "a wall of 3.5 m is higher than the 3 m ceiling"),
 ];
 
 #[test]

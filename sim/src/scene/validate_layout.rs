@@ -265,7 +265,7 @@ fn posters_on_walls(scene: &Scene, path: &Path) -> Result<(), SceneError> {
         let field = item("posters", i, Some(&p.id));
         let message = match backwards {
             Some(wi) => format!(
-                "faces into {} at {} (facing_deg turns the poster's front away from its wall)",
+                "faces into {} at {}: a poster faces away from the wall it hangs on",
                 item("walls", wi, scene.walls[wi].id.as_deref()),
                 xy(p.at)
             ),
