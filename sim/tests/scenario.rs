@@ -2,7 +2,9 @@
 //! the field.
 
 use std::path::{Path, PathBuf};
+use wivi_sim::scenario::size::MAX_RUN_MEMORY_BYTES;
 use wivi_sim::scenario::Scenario;
+use wivi_sim::survey::check_scenario;
 
 fn scenarios_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
@@ -63,6 +65,22 @@ fn bad_scenarios_name_the_file_and_the_field() {
         (
             q.replace("scans_per_point = 200", "scans_per_point = 0"),
             "bad.toml: survey.scans_per_point: must be at least 1",
+        ),
+        (
+            q.replace("scans_per_point = 200", "scans_per_point = 1000000000"),
+            "bad.toml: survey.scans_per_point: 1000000000 scans and 100 photos at each of 13 points would need about 1.5 TiB of memory to record",
+        ),
+        (
+            q.replace("photos_per_point = 100", "photos_per_point = 100000000"),
+            "bad.toml: survey.photos_per_point: 200 scans and 100000000 photos at each of 13 points would need about",
+        ),
+        (
+            q.replace("scans_per_request = 10", "scans_per_request = 1000000000"),
+            "bad.toml: test.scans_per_request: 1000000000 scans and 4 photos at one request would need about",
+        ),
+        (
+            q.replace("at = [8.6, 10.7]", "at = [8.6, 10.9]"),
+            "bad.toml: days[1].changes.furniture[1].at: puts \"corridor-A-bench\" at [8.6, 10.9], where the piece stands inside walls[",
         ),
         (
             q.replace("scan_period_s = 1.0", "scan_period_s = -1.0"),
@@ -202,5 +220,65 @@ fn bad_scenarios_name_the_file_and_the_field() {
             "bad.toml: line {line}: unknown field `scans_per_pt`"
         )),
         "{typo}"
+    );
+}
+
+#[test]
+fn checking_quick_drives_every_run_and_estimates_what_it_writes() {
+    let quick = Scenario::load(&scenarios_dir().join("quick.toml")).unwrap();
+    let c = check_scenario(&quick).unwrap();
+    assert_eq!((c.survey.day.as_str(), c.survey.records), ("day0", 13));
+    assert_eq!(c.tests.len(), 1);
+    let t = &c.tests[0];
+    assert_eq!(t.day, "day90");
+    // The route, hall to [30, 9.5] to [6, 9.5], is about 30 m: a request every 3 m and one at
+    // the end.
+    assert!((25.0..40.0).contains(&t.driven_m), "{}", t.driven_m);
+    assert!((8..=14).contains(&t.records), "{}", t.records);
+    // Survey: 13 × 200 scans × 58 APs × 2 B of RSSI and 1300 photos of 58 × 58 × 3 B, at most.
+    let rssi = 13.0 * 200.0 * 58.0 * 2.0;
+    let photos = 1300.0 * 58.0 * 58.0 * 3.0;
+    let survey = c.survey.size.disk_bytes();
+    assert!(
+        survey > rssi + photos && survey < 1.1 * (rssi + photos),
+        "{survey}"
+    );
+    assert!(c.memory_bytes() < MAX_RUN_MEMORY_BYTES / 100.0);
+}
+
+/// `quick.toml` with one edit, checked as `scenarios/bad.toml`.
+fn check_error(edit: (&str, &str)) -> (String, String) {
+    let q = quick_text();
+    let text = q.replace(edit.0, edit.1);
+    assert_ne!(text, q, "the edit {edit:?} no longer matches quick.toml");
+    let s = Scenario::parse(&text, &scenarios_dir().join("bad.toml")).unwrap();
+    let e = check_scenario(&s).unwrap_err();
+    assert!(e.file.ends_with("bad.toml"));
+    (e.field, e.message)
+}
+
+#[test]
+fn a_moved_bench_that_blocks_the_corridor_is_named_as_the_cause() {
+    // Turned across Corridor A between the survey's points and the hall: 0.6 m is left on
+    // each side, less than the robot needs.
+    let (field, message) = check_error((
+        "id = \"corridor-A-bench\"\nat = [8.6, 10.7]",
+        "id = \"corridor-A-bench\"\nat = [15, 9.5]\nyaw_deg = 90",
+    ));
+    assert_eq!(field, "days[1].changes.furniture[1] (\"corridor-A-bench\")");
+    assert_eq!(
+        message,
+        "blocks test.route[0] (Entrance Hall) on day \"day90\": the robot cannot reach any spot in room \"Entrance Hall\""
+    );
+}
+
+#[test]
+fn a_route_point_in_a_closed_room_names_the_route_point() {
+    // C102's only door is closed.
+    let (field, message) = check_error(("[6.0, 9.5]]", "[8.7, 1.0]]"));
+    assert_eq!(field, "test.route[2]");
+    assert_eq!(
+        message,
+        "on day \"day90\": no free path for the robot from [30.00, 9.50] to [8.70, 1.00]"
     );
 }

@@ -21,6 +21,9 @@ enum Command {
     /// Scene files: check one, draw its map.
     #[command(subcommand)]
     Scene(wivi::cmd::scene::SceneCmd),
+    /// Scenario files: check one as recording would, without recording.
+    #[command(subcommand)]
+    Scenario(wivi::cmd::scenario::ScenarioCmd),
     /// Datasets: validate one and print a summary.
     #[command(subcommand)]
     Dataset(wivi::cmd::dataset::DatasetCmd),
@@ -72,6 +75,7 @@ fn main() -> ExitCode {
     }
     let result = match cli.command {
         Command::Scene(c) => wivi::cmd::scene::run(c),
+        Command::Scenario(c) => wivi::cmd::scenario::run(c),
         Command::Dataset(c) => wivi::cmd::dataset::run(c),
         Command::Survey(a) => wivi::cmd::survey::run(a),
         Command::Collect(a) => wivi::cmd::collect::run(a),

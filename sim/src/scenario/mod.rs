@@ -7,6 +7,7 @@ mod error;
 mod name;
 mod protocol;
 mod seeds;
+pub mod size;
 mod training;
 
 pub use day::{parse_clock, Changes, Day, RandomAps, DAY_S};
@@ -171,7 +172,28 @@ impl Scenario {
                 "selects no survey point of the scene (check every and rooms)",
             ));
         }
+        let survey_size = self.survey_size(self.survey_points().len(), self.survey_day())?;
+        let at = format!("each of {} points", survey_size.records);
+        if let Some(problem) = survey_size.memory_problem(&at) {
+            let field = if survey_size.scans_dominate() {
+                "survey.scans_per_point"
+            } else {
+                "survey.photos_per_point"
+            };
+            return Err(self.err(field, problem));
+        }
         let t = &f.test;
+        // The number of requests is known once the route is driven (`wivi scenario check`);
+        // one request alone must fit.
+        let one = self.test_size(1, self.survey_day())?;
+        if let Some(problem) = one.memory_problem("one request") {
+            let field = if one.scans_dominate() {
+                "test.scans_per_request"
+            } else {
+                "test.photos_per_request"
+            };
+            return Err(self.err(field, problem));
+        }
         for (i, p) in t.route.iter().enumerate() {
             match p {
                 Place::Room(r) if self.scene.room(r).is_none() => {
@@ -213,6 +235,34 @@ impl Scenario {
             .check()
             .map_err(|(field, m)| self.err(format!("train.{field}"), m))?;
         Ok(())
+    }
+
+    /// The size of a survey of `records` points on `day` ([`size`]).
+    pub fn survey_size(&self, records: usize, day: &Day) -> Result<size::RunSize, ScenarioError> {
+        let s = &self.file.survey;
+        self.run_size(records, s.scans_per_point, s.photos_per_point, day)
+    }
+
+    /// The size of a test run of `records` requests on `day` ([`size`]).
+    pub fn test_size(&self, records: usize, day: &Day) -> Result<size::RunSize, ScenarioError> {
+        let t = &self.file.test;
+        self.run_size(records, t.scans_per_request, t.photos_per_request, day)
+    }
+
+    fn run_size(
+        &self,
+        records: usize,
+        scans: usize,
+        photos: usize,
+        day: &Day,
+    ) -> Result<size::RunSize, ScenarioError> {
+        Ok(size::RunSize {
+            records: records as f64,
+            scans_per_record: scans as f64,
+            photos_per_record: photos as f64,
+            k: self.day_scene(day)?.logical_aps().len() as f64,
+            image_px: self.file.robot.camera.size_px as f64,
+        })
     }
 
     /// The localizer's training settings of an end-to-end run ([`TrainingSpec::settings`]).

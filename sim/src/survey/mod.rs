@@ -2,6 +2,7 @@
 //! ("In-field test") drive the robot and plan every scan and photo; the recorder reads the
 //! radio, the camera and the people at those instants and writes the dataset.
 
+mod check;
 mod error;
 mod plan;
 mod recorder;
@@ -11,6 +12,7 @@ mod survey_protocol;
 mod test_protocol;
 mod visibility;
 
+pub use check::{check_scenario, explain_run_error, RunCheck, ScenarioCheck};
 pub use error::RunError;
 pub use plan::{RecordPlan, RunPlan};
 pub use recorder::{record_survey, record_test, Progress, RunSummary, SCENARIO_COPY};

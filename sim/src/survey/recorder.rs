@@ -8,7 +8,7 @@
 //! one assembles, encodes and writes the records in order.
 
 use super::sensors::{render_shots, DaySensors};
-use super::{plan_survey, plan_test, RecordPlan, RunError, RunPlan};
+use super::{explain_run_error, plan_survey, plan_test, RecordPlan, RunError, RunPlan};
 use crate::camera::Camera;
 use crate::people::Crowd;
 use crate::radio::{RadioSeeds, RadioSim};
@@ -103,9 +103,10 @@ fn record_day(
     let mut world = World::new(&scene);
     let cells = scenario.cells();
     let plan = match kind {
-        DatasetKind::Survey => plan_survey(scenario, &scene, &mut world)?,
-        DatasetKind::Query => plan_test(scenario, day, &scene, &mut world, &cells)?,
-    };
+        DatasetKind::Survey => plan_survey(scenario, &scene, &mut world),
+        DatasetKind::Query => plan_test(scenario, day, &scene, &mut world, &cells),
+    }
+    .map_err(|e| explain_run_error(scenario, day, kind == DatasetKind::Survey, e))?;
     let robot = &scenario.file.robot;
     let manifest = manifest(
         scenario,

@@ -11,6 +11,7 @@ pub mod import;
 pub mod radio;
 pub mod render;
 pub mod run;
+pub mod scenario;
 pub mod scene;
 pub mod survey;
 pub mod sweep;

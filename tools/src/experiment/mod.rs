@@ -168,6 +168,11 @@ impl Experiment {
     pub fn run(&self, console: &Console) -> Result<(Vec<DayResult>, StageTimes)> {
         let main_day = self.main_test_day()?;
         let mut times = StageTimes::default();
+        // Before any stage: a scenario that cannot be recorded fails here, in seconds, naming
+        // its field, not hours into a stage.
+        let t = Instant::now();
+        wivi_sim::survey::check_scenario(&self.scenario)?;
+        times.add("scenario check", t);
         let trained = self.train(console, &mut times)?;
         let mut results = Vec::new();
         for day in self.scenario.test_days() {
