@@ -61,36 +61,6 @@ pub fn distance(a: [f32; 2], b: [f32; 2]) -> f32 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn point_in_l_shaped_polygon() {
-        let l = [
-            [0.0, 0.0],
-            [4.0, 0.0],
-            [4.0, 1.0],
-            [1.0, 1.0],
-            [1.0, 3.0],
-            [0.0, 3.0],
-        ];
-        assert!(point_in_polygon([0.5, 2.5], &l));
-        assert!(point_in_polygon([3.5, 0.5], &l));
-        assert!(!point_in_polygon([3.0, 2.0], &l));
-        assert!((polygon_signed_area(&l) - 6.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn distance_to_segment_clamps_to_its_ends() {
-        let (d, t) = point_segment_distance([3.0, 4.0], [0.0, 0.0], [0.0, 1.0]);
-        assert!((d - (9.0f32 + 9.0).sqrt()).abs() < 1e-5);
-        assert_eq!(t, 1.0);
-        let (d, _) = point_segment_distance([1.0, 0.5], [0.0, 0.0], [0.0, 1.0]);
-        assert!((d - 1.0).abs() < 1e-6);
-    }
-}
-
 /// Orientation of `c` relative to the line `a`→`b`: positive to the left, negative to the
 /// right, zero on it (twice the signed area of the triangle, in square metres; f64 so that
 /// f32 coordinates give exact signs).
@@ -249,6 +219,31 @@ impl Rect {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn point_in_l_shaped_polygon() {
+        let l = [
+            [0.0, 0.0],
+            [4.0, 0.0],
+            [4.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 3.0],
+            [0.0, 3.0],
+        ];
+        assert!(point_in_polygon([0.5, 2.5], &l));
+        assert!(point_in_polygon([3.5, 0.5], &l));
+        assert!(!point_in_polygon([3.0, 2.0], &l));
+        assert!((polygon_signed_area(&l) - 6.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn distance_to_segment_clamps_to_its_ends() {
+        let (d, t) = point_segment_distance([3.0, 4.0], [0.0, 0.0], [0.0, 1.0]);
+        assert!((d - (9.0f32 + 9.0).sqrt()).abs() < 1e-5);
+        assert_eq!(t, 1.0);
+        let (d, _) = point_segment_distance([1.0, 0.5], [0.0, 0.0], [0.0, 1.0]);
+        assert!((d - 1.0).abs() < 1e-6);
+    }
 
     #[test]
     fn a_bow_tie_crosses_itself_and_a_rectangle_does_not() {

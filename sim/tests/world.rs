@@ -353,12 +353,15 @@ fn entry_distances_agree_with_rapiers_own_ray_casts() {
 
 #[test]
 fn a_pile_of_identical_copies_is_answered_copy_by_copy() {
-    // 2000 copies of one box stacked in one place: a degenerate tree for any BVH builder.
-    let text = SCENE.replace(
-        "repeat = { count = [3, 1], step_m = [1.0, 0] }",
-        "repeat = { count = [2000, 1], step_m = [0, 0] }",
-    );
-    let scene = Scene::parse(&text, Path::new("pile.toml")).unwrap();
+    // 2000 copies of one box stacked in one place: a degenerate tree for any BVH builder. A
+    // scene file may not stack copies (the loader refuses a step of 0), so the pile is made
+    // after loading: the world must still answer it.
+    assert!(SCENE.contains("repeat = { count = [3, 1], step_m = [1.0, 0] }"));
+    let mut scene = Scene::parse(SCENE, Path::new("pile.toml")).unwrap();
+    scene.furniture[0].repeat = Some(wivi_sim::scene::Repeat {
+        count: [2000, 1],
+        step_m: [0.0, 0.0],
+    });
     let w = World::new(&scene);
     let c = crossings(&w, [0.5, 1.0, 1.0], [4.0, 1.0, 1.0]);
     let copies: Vec<usize> = c
