@@ -76,6 +76,20 @@ fn a_blocking_change_is_named_by_check_and_stops_run_before_any_stage() {
     let line = one_line_error(&out);
     assert!(line.starts_with(&want), "{line}");
     assert!(!run_dir.join("survey").exists(), "the survey stage ran");
+
+    // Recording the day alone names the file and the move too (it used to name neither).
+    let day_dir = dir.path().join("day90");
+    let out = wivi()
+        .args(["collect", "--quiet", "--scenario"])
+        .arg(&file)
+        .args(["--day", "day90", "--out"])
+        .arg(&day_dir)
+        .output()
+        .unwrap();
+    let line = one_line_error(&out);
+    let cause = &want["wivi: ".len()..];
+    assert!(line.contains(cause), "{line}");
+    assert!(!day_dir.join("records.json").exists());
 }
 
 #[test]
