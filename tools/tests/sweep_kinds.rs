@@ -170,13 +170,12 @@ fn removing_aps_changes_wifi_and_leaves_the_photos_while_the_light_changes_them(
         let two = names(at(2, seed));
         assert_eq!(two.len(), 2, "{two:?}");
         assert_ne!(two[0], two[1]);
-        // The same test run but for the two APs: WiFi's estimates change, k-NN and the
-        // photos' methods still give finite errors, and the photos are the same.
-        assert_ne!(
-            rmse(at(0, seed), "wifi"),
-            rmse(at(2, seed), "wifi"),
-            "seed {seed}"
-        );
+        // The same test run but for the two APs: WiFi's likelihoods change (its estimates, or
+        // where they are fused with the photos', the first layer's: on a short route the
+        // WiFi network's best cell may stay the same at every request), k-NN and the photos'
+        // methods still give finite errors, and the photos are the same.
+        let changed = |m: &str| rmse(at(0, seed), m) != rmse(at(2, seed), m);
+        assert!(changed("wifi") || changed("first_layer"), "seed {seed}");
         for m in ["knn", "knn_scans", "visual", "double_layer"] {
             let e = rmse(at(2, seed), m);
             assert!(e.is_finite() && e > 0.0, "{m}: {e}");
@@ -188,6 +187,13 @@ fn removing_aps_changes_wifi_and_leaves_the_photos_while_the_light_changes_them(
         names(at(2, 0)),
         names(at(2, 1)),
         "each seed draws its own APs"
+    );
+    // WiFi's own estimates change for at least one seed.
+    assert!(
+        [0, 1]
+            .iter()
+            .any(|&seed| rmse(at(0, seed), "wifi") != rmse(at(2, seed), "wifi")),
+        "removing two APs changed no WiFi estimate"
     );
     let light = kind(&s, "light")["points"].as_array().unwrap();
     for p in light {
