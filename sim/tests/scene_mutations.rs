@@ -150,9 +150,11 @@ fn no_single_token_mutation_of_the_teaching_building_makes_the_loader_panic() {
         panicked.len()
     );
     assert!(panicked.is_empty(), "mutants {panicked:?} panicked");
-    // The mutations must exercise both outcomes, or the test proves nothing.
+    // The mutations must exercise both outcomes, or the test proves nothing. (The layout
+    // rules refuse most mutants that move a piece, an opening or a poster: about one in ten
+    // still loads.)
     assert!(
-        refused > MUTANTS / 4 && loaded > MUTANTS / 10,
+        refused > MUTANTS / 4 && loaded > MUTANTS / 20,
         "loaded {loaded}, refused {refused}"
     );
 }
