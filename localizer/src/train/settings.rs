@@ -21,8 +21,11 @@ pub const DEFAULT_MAX_APS: usize = 58;
 /// The robust recipe's [`TrainSettings::photo_order_from_deg`]: halfway between the floor
 /// plan's axes.
 pub const PHOTO_ORDER_FROM_DEG: f64 = -45.0;
-/// The robust recipe's [`TrainSettings::label_spread_m`], in metres.
-pub const LABEL_SPREAD_M: f64 = 0.0;
+/// The robust recipe's [`TrainSettings::label_spread_m`], in metres: about two thirds of the
+/// default survey's point spacing (1.5–1.7 m), so a neighbouring point gets e^(−1.1) ≈ a
+/// third of the surveyed point's target. Chosen over 0 and 2 m on `wivi sweep` days with
+/// three training seeds (BENCHMARKS.md, "Robust learning", stop 13), never on test days.
+pub const LABEL_SPREAD_M: f64 = 1.0;
 /// Largest [`TrainSettings::label_spread_m`], in metres: beyond a building's corridor width
 /// the targets no longer say where the sample was.
 pub const MAX_LABEL_SPREAD_M: f64 = 10.0;

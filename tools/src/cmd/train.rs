@@ -139,7 +139,7 @@ pub struct TrainArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub photo_order_from_deg: Option<f64>,
     /// Spread of the training targets over the floor, metres: each cell of the sample's
-    /// floor gets a share ∝ exp(-d²/2σ²) [default: robust 0, paper 0 (the surveyed cell only)].
+    /// floor gets a share ∝ exp(-d²/2σ²) [default: robust 1, paper 0 (the surveyed cell only)].
     #[arg(long)]
     pub label_spread_m: Option<f64>,
     /// Largest displacement of the robot from its surveyed spot that a training photo is
