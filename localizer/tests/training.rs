@@ -117,6 +117,9 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
             pairs_per_point: Some(40),
             wifi_only: true,
             seed: 3,
+            // The recipes' augmentation and selection alone: soft targets trade the exact
+            // cell of this 12-epoch line of cells 2 m apart for near misses (hit rate 0.75).
+            label_spread_m: 0.0,
             ..TrainSettings::for_recipe(recipe)
         };
         s.features.standardize = Standardize::Survey;
@@ -551,4 +554,65 @@ fn settings_out_of_range_are_refused_before_training_naming_the_field() {
             .to_string();
         assert!(e.starts_with("survey: ") && e.contains(field), "{e}");
     }
+}
+
+/// Smallest entropy of a row of the soft targets of σ `spread_m` over cells `spacing_m` apart
+/// on a line of `n`, in nats: any cross-entropy against them is at least this.
+fn least_target_entropy(n: usize, spacing_m: f64, spread_m: f64) -> f64 {
+    (0..n)
+        .map(|c| {
+            let w: Vec<f64> = (0..n)
+                .map(|j| {
+                    let d = (c as f64 - j as f64) * spacing_m;
+                    (-d * d / (2.0 * spread_m * spread_m)).exp()
+                })
+                .collect();
+            let sum: f64 = w.iter().sum();
+            -w.iter().map(|&x| x / sum * (x / sum).ln()).sum::<f64>()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn soft_targets_are_what_the_networks_are_trained_toward() {
+    let survey = Synth {
+        cells: 8,
+        k: 20,
+        scans: 200,
+        ..Default::default()
+    };
+    let data = common::dataset(&survey);
+    let last_loss = |spread_m| {
+        let mut s = TrainSettings {
+            epochs: 12,
+            batch_size: 16,
+            pairs_per_point: Some(40),
+            wifi_only: true,
+            seed: 3,
+            label_spread_m: spread_m,
+            ..TrainSettings::for_recipe(Recipe::Paper)
+        };
+        s.features.standardize = Standardize::Survey;
+        let mut loss = f64::NAN;
+        let model = train(&data, Path::new("s"), &s, &mut |p| {
+            if let Progress::Epoch(e) = p {
+                loss = e.train_loss;
+            }
+        })
+        .unwrap();
+        assert_eq!(model.config.training.label_spread_m, spread_m);
+        loss
+    };
+    // Cells 2 m apart (common::dataset): at σ = 2 m every target row holds at least this
+    // much entropy, which one-hot training (unperturbed samples) goes well below.
+    let floor = least_target_entropy(survey.cells, 2.0, 2.0);
+    let (one_hot, soft) = (last_loss(0.0), last_loss(2.0));
+    assert!(
+        one_hot < floor,
+        "one-hot training loss {one_hot} vs {floor}"
+    );
+    assert!(
+        soft >= floor,
+        "soft training loss {soft} below the targets' entropy {floor}"
+    );
 }
