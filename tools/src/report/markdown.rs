@@ -285,17 +285,26 @@ fn training_rows(
     } else {
         "none".into()
     };
+    let targets = if st.label_spread_m > 0.0 {
+        format!(
+            "soft: each cell of the sample's floor a share ∝ exp(−d²/2σ²), σ = {} m (Díaz & Marathe, CVPR 2019); validation figures and ECE are against the surveyed cell",
+            st.label_spread_m
+        )
+    } else {
+        "one-hot: the surveyed cell".into()
+    };
     format!(
         "| training recipe | `{}` ({}) |\n\
          | training | at most {} epochs, {selection}; batch {}, AdamW {}; {pairs} (WiFi group, photo group) \
          pairs drawn per point of the {all_pairs} training pairs this survey has ({wifi_groups} × {photo_groups} groups, \
          after {:.0}% of each point's groups were held out for validation), where the paper trains on all 100 × 100 = 10,000 of its survey's |\n\
+         | targets | {targets} |\n\
          | augmentation | WiFi: {wifi}; photos: {photo} |\n\
          | calibration | {} |\n\n",
         st.recipe,
         match st.recipe {
             Recipe::Paper => "the paper's training as written",
-            Recipe::Robust => "wivi's default: augmentation, validation, calibration",
+            Recipe::Robust => "wivi's default: augmentation, soft targets, validation, calibration",
         },
         st.epochs,
         st.batch_size,
