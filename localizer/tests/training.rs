@@ -101,30 +101,42 @@ fn wifi_hits_without(model: &Model, q: &Dataset, vanish: &[usize]) -> f64 {
     hit_rate(model, &q, |l| &l.p_w)
 }
 
+/// A line of 8 cells 2 m apart, 20 APs, 200 scans each: the WiFi survey of the recipe tests.
+const LINE_SURVEY: Synth = Synth {
+    cells: 8,
+    k: 20,
+    scans: 200,
+    photos: 0,
+    side: 16,
+    per_cell: 1,
+    noise_db: 3,
+    kind: DatasetKind::Survey,
+    seed: 1,
+};
+
+/// Short WiFi-only training over `recipe` with survey standardization and soft targets of
+/// σ `label_spread_m`.
+fn line_settings(recipe: Recipe, label_spread_m: f64) -> TrainSettings {
+    let mut s = TrainSettings {
+        epochs: 12,
+        batch_size: 16,
+        pairs_per_point: Some(40),
+        wifi_only: true,
+        seed: 3,
+        label_spread_m,
+        ..TrainSettings::for_recipe(recipe)
+    };
+    s.features.standardize = Standardize::Survey;
+    s
+}
+
 #[test]
 fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
-    let survey = Synth {
-        cells: 8,
-        k: 20,
-        scans: 200,
-        ..Default::default()
-    };
+    let survey = LINE_SURVEY;
     let data = common::dataset(&survey);
-    let settings = |recipe| {
-        let mut s = TrainSettings {
-            epochs: 12,
-            batch_size: 16,
-            pairs_per_point: Some(40),
-            wifi_only: true,
-            seed: 3,
-            // The recipes' augmentation and selection alone: soft targets trade the exact
-            // cell of this 12-epoch line of cells 2 m apart for near misses (hit rate 0.75).
-            label_spread_m: 0.0,
-            ..TrainSettings::for_recipe(recipe)
-        };
-        s.features.standardize = Standardize::Survey;
-        s
-    };
+    // The recipes' augmentation and selection alone: soft targets trade the exact cell of
+    // this 12-epoch line of cells 2 m apart for near misses (hit rate 0.75).
+    let settings = |recipe| line_settings(recipe, 0.0);
     let paper = train(&data, Path::new("s"), &settings(Recipe::Paper), &mut silent).unwrap();
     let mut epochs = Vec::new();
     let robust = train(&data, Path::new("s"), &settings(Recipe::Robust), &mut |p| {
@@ -575,24 +587,10 @@ fn least_target_entropy(n: usize, spacing_m: f64, spread_m: f64) -> f64 {
 
 #[test]
 fn soft_targets_are_what_the_networks_are_trained_toward() {
-    let survey = Synth {
-        cells: 8,
-        k: 20,
-        scans: 200,
-        ..Default::default()
-    };
+    let survey = LINE_SURVEY;
     let data = common::dataset(&survey);
     let last_loss = |spread_m| {
-        let mut s = TrainSettings {
-            epochs: 12,
-            batch_size: 16,
-            pairs_per_point: Some(40),
-            wifi_only: true,
-            seed: 3,
-            label_spread_m: spread_m,
-            ..TrainSettings::for_recipe(Recipe::Paper)
-        };
-        s.features.standardize = Standardize::Survey;
+        let s = line_settings(Recipe::Paper, spread_m);
         let mut loss = f64::NAN;
         let model = train(&data, Path::new("s"), &s, &mut |p| {
             if let Progress::Epoch(e) = p {
