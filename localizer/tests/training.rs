@@ -102,17 +102,14 @@ fn wifi_hits_without(model: &Model, q: &Dataset, vanish: &[usize]) -> f64 {
 }
 
 /// A line of 8 cells 2 m apart, 20 APs, 200 scans each: the WiFi survey of the recipe tests.
-const LINE_SURVEY: Synth = Synth {
-    cells: 8,
-    k: 20,
-    scans: 200,
-    photos: 0,
-    side: 16,
-    per_cell: 1,
-    noise_db: 3,
-    kind: DatasetKind::Survey,
-    seed: 1,
-};
+fn line_survey() -> Synth {
+    Synth {
+        cells: 8,
+        k: 20,
+        scans: 200,
+        ..Default::default()
+    }
+}
 
 /// Short WiFi-only training over `recipe` with survey standardization and soft targets of
 /// σ `label_spread_m`.
@@ -132,7 +129,7 @@ fn line_settings(recipe: Recipe, label_spread_m: f64) -> TrainSettings {
 
 #[test]
 fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
-    let survey = LINE_SURVEY;
+    let survey = line_survey();
     let data = common::dataset(&survey);
     // The recipes' augmentation and selection alone: soft targets trade the exact cell of
     // this 12-epoch line of cells 2 m apart for near misses (hit rate 0.75).
@@ -587,7 +584,7 @@ fn least_target_entropy(n: usize, spacing_m: f64, spread_m: f64) -> f64 {
 
 #[test]
 fn soft_targets_are_what_the_networks_are_trained_toward() {
-    let survey = LINE_SURVEY;
+    let survey = line_survey();
     let data = common::dataset(&survey);
     let last_loss = |spread_m| {
         let s = line_settings(Recipe::Paper, spread_m);
