@@ -67,6 +67,10 @@ fn bad_scenarios_name_the_file_and_the_field() {
             "bad.toml: survey.scans_per_point: must be at least 1",
         ),
         (
+            q.replace("request_every_m = 3.0", "request_every_m = 1e-6"),
+            "bad.toml: test.request_every_m: must be 0 (no distance trigger) or at least 0.05 m, is 0.000001",
+        ),
+        (
             q.replace("scans_per_point = 200", "scans_per_point = 1000000000"),
             "bad.toml: survey.scans_per_point: 1000000000 scans and 100 photos at each of 13 points would need about 1.5 TiB of memory to record",
         ),

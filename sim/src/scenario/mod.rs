@@ -13,7 +13,7 @@ mod training;
 pub use day::{parse_clock, Changes, Day, RandomAps, DAY_S};
 pub use error::ScenarioError;
 pub use name::{is_plain_name, MAX_NAME_CHARS};
-pub use protocol::{SurveySettings, TestSettings};
+pub use protocol::{SurveySettings, TestSettings, MIN_REQUEST_EVERY_M};
 pub use seeds::{SeedSpec, Seeds};
 pub use training::{PairCount, TrainingSpec};
 
@@ -228,6 +228,16 @@ impl Scenario {
                     format!("must be a number ≥ 0, is {v}"),
                 ));
             }
+        }
+        if t.request_every_m > 0.0 && t.request_every_m < protocol::MIN_REQUEST_EVERY_M {
+            return Err(self.err(
+                "test.request_every_m",
+                format!(
+                    "must be 0 (no distance trigger) or at least {} m, is {}",
+                    protocol::MIN_REQUEST_EVERY_M,
+                    t.request_every_m
+                ),
+            ));
         }
         if t.request_every_m == 0.0 && t.request_every_s == 0.0 && !t.request_at_end {
             return Err(self.err(

@@ -4,6 +4,12 @@
 use crate::agent::Place;
 use serde::{Deserialize, Serialize};
 
+/// Shortest distance between two distance-triggered requests, in metres: a tenth of the
+/// TIAGo base's 0.54 m footprint (PAL Robotics' datasheet), where two requests are already
+/// the same stop; below it the route's plan holds a request per few millimetres (1e-6 m
+/// planned about 10⁸ of them before running out of memory).
+pub const MIN_REQUEST_EVERY_M: f64 = 0.05;
+
 /// The `[survey]` table: which day, which points, how much data at each.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -49,7 +55,8 @@ pub struct TestSettings {
     pub route: Vec<Place>,
     /// Heading at the start, counter-clockwise from +x, in degrees.
     pub start_yaw_deg: f32,
-    /// Distance driven between two localization requests, in metres (0: no distance trigger).
+    /// Distance driven between two localization requests, in metres (0: no distance trigger;
+    /// otherwise at least [`MIN_REQUEST_EVERY_M`]).
     pub request_every_m: f64,
     /// Time between the end of one request and the next, in seconds (0: no time trigger).
     pub request_every_s: f64,
