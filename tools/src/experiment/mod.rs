@@ -73,8 +73,12 @@ impl RunLayout {
 /// The directories of a run's stages.
 const STAGES: [&str; 6] = ["survey", "model", "test", "results", "report", "sweep"];
 
+/// The files a run directory may hold beside its stages: the lock under which the shards of
+/// a sharded sweep train once ([`crate::sweep::shard::train_locked`]).
+const RUN_FILES: [&str; 1] = ["train.lock"];
+
 /// A run directory: wivi's own when it holds nothing but its stages' directories (each then
-/// checked as the output of its stage).
+/// checked as the output of its stage) and [`RUN_FILES`].
 const RUN: OutputKind = OutputKind {
     name: "run directory",
     is_own: |d| {
@@ -83,6 +87,7 @@ const RUN: OutputKind = OutputKind {
                 let name = e.file_name().to_string_lossy().to_string();
                 wivi_localizer::io::is_temporary(&name)
                     || (STAGES.contains(&name.as_str()) && e.path().is_dir())
+                    || (RUN_FILES.contains(&name.as_str()) && e.path().is_file())
             })
         })
     },
