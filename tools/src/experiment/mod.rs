@@ -77,6 +77,10 @@ const STAGES: [&str; 6] = ["survey", "model", "test", "results", "report", "swee
 /// a sharded sweep train once ([`crate::sweep::shard::train_locked`]).
 const RUN_FILES: [&str; 1] = ["train.lock"];
 
+/// The directories a run directory may hold beside its stages, unchecked: the Slurm jobs'
+/// logs of `deploy/slurm/sweep.sbatch`.
+const RUN_LOGS: [&str; 1] = ["slurm"];
+
 /// A run directory: wivi's own when it holds nothing but its stages' directories (each then
 /// checked as the output of its stage) and [`RUN_FILES`].
 const RUN: OutputKind = OutputKind {
@@ -88,6 +92,7 @@ const RUN: OutputKind = OutputKind {
                 wivi_localizer::io::is_temporary(&name)
                     || (STAGES.contains(&name.as_str()) && e.path().is_dir())
                     || (RUN_FILES.contains(&name.as_str()) && e.path().is_file())
+                    || (RUN_LOGS.contains(&name.as_str()) && e.path().is_dir())
             })
         })
     },
