@@ -3,23 +3,16 @@
 
 mod cli;
 
-use cli::{one_line_error, repo, succeed, wivi};
+use cli::{one_line_error, quick_text_with_absolute_scene, repo, succeed, wivi};
 use std::path::{Path, PathBuf};
 
 /// `scenarios/quick.toml` copied into `dir` with its scene path made absolute and the
 /// corridor's bench turned across Corridor A (it blocks the way to the hall on day90).
 fn blocked_copy(dir: &Path) -> PathBuf {
-    let text = std::fs::read_to_string(repo().join("scenarios/quick.toml")).unwrap();
-    let scene = repo().join("scenes/teaching-building.toml");
-    let edited = text
-        .replace(
-            "scene = \"../scenes/teaching-building.toml\"",
-            &format!("scene = {:?}", scene.display().to_string()),
-        )
-        .replace(
-            "id = \"corridor-A-bench\"\nat = [8.6, 10.7]",
-            "id = \"corridor-A-bench\"\nat = [15, 9.5]\nyaw_deg = 90",
-        );
+    let edited = quick_text_with_absolute_scene().replace(
+        "id = \"corridor-A-bench\"\nat = [8.6, 10.7]",
+        "id = \"corridor-A-bench\"\nat = [15, 9.5]\nyaw_deg = 90",
+    );
     assert_eq!(
         edited.matches("yaw_deg = 90").count(),
         2,
@@ -95,13 +88,7 @@ fn a_blocking_change_is_named_by_check_and_stops_run_before_any_stage() {
 #[test]
 fn a_survey_too_big_to_record_is_refused_naming_the_setting() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(repo().join("scenarios/quick.toml")).unwrap();
-    let scene = repo().join("scenes/teaching-building.toml");
-    let huge = text
-        .replace(
-            "scene = \"../scenes/teaching-building.toml\"",
-            &format!("scene = {:?}", scene.display().to_string()),
-        )
+    let huge = quick_text_with_absolute_scene()
         .replace("scans_per_point = 200", "scans_per_point = 1000000000");
     let file = dir.path().join("huge.toml");
     std::fs::write(&file, huge).unwrap();

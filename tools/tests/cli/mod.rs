@@ -39,3 +39,14 @@ pub fn one_line_error(out: &Output) -> String {
     assert_eq!(lines.len(), 1, "{stderr}");
     lines[0].to_string()
 }
+
+/// `scenarios/quick.toml`'s text with its scene path made absolute, for a copy written
+/// outside the repository.
+pub fn quick_text_with_absolute_scene() -> String {
+    let text = std::fs::read_to_string(repo().join("scenarios/quick.toml")).unwrap();
+    let scene = repo().join("scenes/teaching-building.toml");
+    text.replace(
+        "scene = \"../scenes/teaching-building.toml\"",
+        &format!("scene = {:?}", scene.display().to_string()),
+    )
+}
