@@ -1,0 +1,31 @@
+//! The scene and scenario fuzz targets' bodies, shared by `fuzz/fuzz_targets/` and
+//! `sim/tests/fuzz_readers.rs` (included with `#[path]`): each feeds bytes to the reader the
+//! CLI uses (`wivi scene check` → [`Scene::parse`], `wivi scenario check` and `wivi run` →
+//! [`Scenario::parse`]) and returns the error's sentence; a panic is the finding.
+#![allow(dead_code)]
+
+use std::path::Path;
+use wivi_sim::scenario::Scenario;
+use wivi_sim::Scene;
+
+/// Parses and validates `data` as the scene file `scene.toml`. Bytes that are not UTF-8 are
+/// refused before the parser, as `Scene::load` refuses them.
+pub fn scene(data: &[u8]) -> Result<(), String> {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return Ok(());
+    };
+    Scene::parse(text, Path::new("scene.toml"))
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
+/// Parses and validates `data` as the scenario file `dir/fuzzed.toml` (so its `scene`
+/// resolves against `dir`, as the scenarios in `scenarios/` do).
+pub fn scenario(dir: &Path, data: &[u8]) -> Result<(), String> {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return Ok(());
+    };
+    Scenario::parse(text, &dir.join("fuzzed.toml"))
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
