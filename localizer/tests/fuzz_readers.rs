@@ -3,7 +3,8 @@
 //! seeded generator (byte flips, truncations, insertions, hostile values such as NaN, 1e300,
 //! -1, huge counts and empty strings) and every input must read or give one line naming a
 //! file of the directory, never a panic. `WIVI_FUZZ_ITERATIONS` sets the iterations per
-//! target (default 20,000); `WIVI_WRITE_FUZZ_SEEDS=1` rewrites the seeds from the synthetic
+//! target (default 20,000), `WIVI_FUZZ_SEED` the generator's seed (default 17);
+//! `WIVI_WRITE_FUZZ_SEEDS=1` rewrites the seeds from the synthetic
 //! test datasets.
 
 mod common;
@@ -37,6 +38,14 @@ fn scratch() -> tempfile::TempDir {
         }
     }
     tempfile::tempdir().unwrap()
+}
+
+/// The generator's seed: `WIVI_FUZZ_SEED`, or 17.
+fn seed() -> u64 {
+    std::env::var("WIVI_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(17)
 }
 
 fn iterations() -> usize {
@@ -119,7 +128,7 @@ fn fuzz(
     work: &Path,
     target: impl Fn(&[u8]) -> Result<(), String>,
 ) {
-    let mut rng = Rng::new(17);
+    let mut rng = Rng::new(seed());
     let (mut ok, mut refused) = (0, 0);
     for i in 0..iterations() {
         let seed = &seeds[i % seeds.len()];

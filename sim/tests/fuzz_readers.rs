@@ -3,7 +3,8 @@
 //! `fuzz/run.sh`) are mutated with a seeded generator (byte flips, truncations, insertions,
 //! hostile values such as NaN, 1e300, -1, huge counts and empty strings) and every input must
 //! parse or give one line naming the file, never a panic. `WIVI_FUZZ_ITERATIONS` sets the
-//! iterations per target.
+//! iterations per target (defaults: 4,000 scenes, 1,000 scenarios), `WIVI_FUZZ_SEED` the
+//! generator's seed (default 17).
 
 #[path = "../../fuzz/shared/mutate.rs"]
 mod mutate;
@@ -17,6 +18,14 @@ use std::path::{Path, PathBuf};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The generator's seed: `WIVI_FUZZ_SEED`, or 17.
+fn seed() -> u64 {
+    std::env::var("WIVI_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(17)
 }
 
 fn iterations(default: usize) -> usize {
@@ -56,7 +65,7 @@ fn fuzz(
     file: &str,
     target: impl Fn(&[u8]) -> Result<(), String>,
 ) {
-    let mut rng = Rng::new(17);
+    let mut rng = Rng::new(seed());
     let (mut ok, mut refused) = (0, 0);
     for i in 0..iterations {
         let (seed_name, seed) = &seeds[i % seeds.len()];
