@@ -4,8 +4,9 @@
 //! -1, huge counts and empty strings) and every input must read or give one line naming a
 //! file of the directory, never a panic. `WIVI_FUZZ_ITERATIONS` sets the iterations per
 //! target (default 20,000), `WIVI_FUZZ_SEED` the generator's seed (default 17);
-//! `WIVI_WRITE_FUZZ_SEEDS=1` rewrites the seeds from the synthetic
-//! test datasets.
+//! `WIVI_FUZZ_TRACE=FILE` writes each input to `FILE.TARGET` before it is read (an abort or
+//! a hang escapes `catch_unwind`); `WIVI_WRITE_FUZZ_SEEDS=1` rewrites the seeds from the
+//! synthetic test datasets.
 
 mod common;
 
@@ -133,6 +134,12 @@ fn fuzz(
     for i in 0..iterations() {
         let seed = &seeds[i % seeds.len()];
         let input = mutate_after(keep, seed, &mut rng);
+        // An abort (out of memory) or a hang escapes catch_unwind: the input is kept.
+        if let Some(trace) = std::env::var_os("WIVI_FUZZ_TRACE") {
+            let mut trace = std::path::PathBuf::from(trace);
+            trace.as_mut_os_string().push(format!(".{name}"));
+            std::fs::write(trace, &input).unwrap();
+        }
         match catch_unwind(AssertUnwindSafe(|| target(&input))) {
             Ok(Ok(())) => ok += 1,
             Ok(Err(message)) => {

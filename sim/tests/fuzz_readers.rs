@@ -4,7 +4,8 @@
 //! hostile values such as NaN, 1e300, -1, huge counts and empty strings) and every input must
 //! parse or give one line naming the file, never a panic. `WIVI_FUZZ_ITERATIONS` sets the
 //! iterations per target (defaults: 4,000 scenes, 1,000 scenarios), `WIVI_FUZZ_SEED` the
-//! generator's seed (default 17).
+//! generator's seed (default 17); with `WIVI_FUZZ_TRACE=FILE` each input is written to
+//! `FILE.TARGET` before it is read, to catch one that aborts or hangs.
 
 #[path = "../../fuzz/shared/mutate.rs"]
 mod mutate;
@@ -70,6 +71,12 @@ fn fuzz(
     for i in 0..iterations {
         let (seed_name, seed) = &seeds[i % seeds.len()];
         let input = mutate_some(seed, &mut rng);
+        // An abort (out of memory) or a hang escapes catch_unwind: the input is kept.
+        if let Some(trace) = std::env::var_os("WIVI_FUZZ_TRACE") {
+            let mut trace = std::path::PathBuf::from(trace);
+            trace.as_mut_os_string().push(format!(".{name}"));
+            std::fs::write(trace, &input).unwrap();
+        }
         match catch_unwind(AssertUnwindSafe(|| target(&input))) {
             Ok(Ok(())) => ok += 1,
             Ok(Err(message)) => {
