@@ -65,3 +65,27 @@ mod tests {
         assert_eq!(names.len(), 1, "{names:?}");
     }
 }
+
+/// Reads the text file `path` as [`std::fs::read_to_string`] does, but only a regular file
+/// (after links) of at most `max_bytes`: `/dev/zero` would fill the memory and a FIFO hang,
+/// so both are refused before they are opened. `Err` is the reason, to follow the path.
+pub fn read_text(path: &Path, max_bytes: u64) -> Result<String, String> {
+    use std::io::Read;
+    let meta = fs::metadata(path).map_err(|e| format!("cannot read the file ({e})"))?;
+    if !meta.is_file() {
+        return Err(format!(
+            "is {}, not a regular file",
+            crate::paths::kind_of(&meta)
+        ));
+    }
+    let mut text = String::new();
+    fs::File::open(path)
+        .and_then(|f| f.take(max_bytes + 1).read_to_string(&mut text))
+        .map_err(|e| format!("cannot read the file ({e})"))?;
+    if text.len() as u64 > max_bytes {
+        return Err(format!(
+            "is larger than {max_bytes} bytes, more than a file of its kind holds"
+        ));
+    }
+    Ok(text)
+}

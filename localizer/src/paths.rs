@@ -72,7 +72,7 @@ pub fn file_inside(dir: &Path, rel: &str) -> Result<PathBuf, NotInside> {
 }
 
 /// What a non-regular file is, in words.
-fn kind_of(meta: &fs::Metadata) -> &'static str {
+pub fn kind_of(meta: &fs::Metadata) -> &'static str {
     if meta.is_dir() {
         return "a directory";
     }

@@ -550,3 +550,44 @@ fn a_photo_strip_that_is_not_8_bit_rgb_is_refused_naming_its_colour_type_and_dep
         "{msg}"
     );
 }
+
+/// `manifest.json` or `records.json` that is a link to /dev/zero or a FIFO: refused, not read
+/// (the reader would fill the memory or wait forever).
+#[test]
+fn a_dataset_json_file_that_is_a_device_or_a_fifo_is_refused_not_read() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (i, (file, is)) in [
+        ("manifest.json", "a device"),
+        ("records.json", "a device"),
+        ("records.json", "a FIFO"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let dir = tmp.path().join(format!("case{i}"));
+        sample(&dir);
+        let path = dir.join(file);
+        fs::remove_file(&path).unwrap();
+        if is == "a FIFO" {
+            let made = std::process::Command::new("mkfifo")
+                .arg(&path)
+                .status()
+                .unwrap();
+            assert!(made.success());
+        } else {
+            std::os::unix::fs::symlink("/dev/zero", &path).unwrap();
+        }
+        let (send, receive) = std::sync::mpsc::channel();
+        let d = dir.clone();
+        std::thread::spawn(move || send.send(Dataset::read(&d).map(|_| ())));
+        let msg = receive
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .unwrap_or_else(|_| panic!("reading {file} as {is} hung"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            msg,
+            format!("{}: is {is}, not a regular file", path.display())
+        );
+    }
+}

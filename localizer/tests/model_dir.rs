@@ -456,3 +456,36 @@ fn model_json_numbers_out_of_range_are_refused_naming_model_json_and_the_field()
     fs::write(&path, serde_json::to_string_pretty(&json).unwrap()).unwrap();
     assert!(Model::load(&dir).is_ok());
 }
+
+/// A `model.json` that is a FIFO or a link to /dev/zero: refused, not waited on or read.
+#[test]
+fn a_model_json_that_is_a_device_or_a_fifo_is_refused_not_read() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (i, is) in ["a device", "a FIFO"].into_iter().enumerate() {
+        let dir = tmp.path().join(format!("model{i}"));
+        saved(&dir);
+        let path = dir.join("model.json");
+        fs::remove_file(&path).unwrap();
+        if is == "a FIFO" {
+            let made = std::process::Command::new("mkfifo")
+                .arg(&path)
+                .status()
+                .unwrap();
+            assert!(made.success());
+        } else {
+            std::os::unix::fs::symlink("/dev/zero", &path).unwrap();
+        }
+        let (send, receive) = std::sync::mpsc::channel();
+        let d = dir.clone();
+        std::thread::spawn(move || send.send(Model::load(&d).map(|_| ())));
+        let e = receive
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .unwrap_or_else(|_| panic!("loading a model.json that is {is} hung"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            format!("{}: is {is}, not a regular file", path.display())
+        );
+    }
+}

@@ -282,3 +282,52 @@ fn a_route_point_in_a_closed_room_names_the_route_point() {
         "on day \"day90\": no free path for the robot from [30.00, 9.50] to [8.70, 1.00]"
     );
 }
+
+/// `f()` run on a thread, or a panic naming `what` if it takes over 20 s (a reader waiting on
+/// a FIFO, or filling the memory from /dev/zero).
+fn within_20_s<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || send.send(f()));
+    receive
+        .recv_timeout(std::time::Duration::from_secs(20))
+        .unwrap_or_else(|_| panic!("{what} hung"))
+}
+
+// Found by sim/tests/fuzz_readers.rs: `scene = "/dev/zero"` read until the memory ran out
+// (22 GB, then the OOM killer).
+#[test]
+fn a_scene_or_scenario_that_is_a_device_or_a_fifo_is_refused_not_read() {
+    let q = quick_text();
+    let text = q.replace(
+        "scene = \"../scenes/teaching-building.toml\"",
+        "scene = \"/dev/zero\"",
+    );
+    assert_ne!(text, q);
+    let got = within_20_s("scene = /dev/zero", move || error_of(&text));
+    assert!(
+        got.ends_with("bad.toml: scene: /dev/zero: is a device, not a regular file"),
+        "{got}"
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("fifo.toml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let (scenario, scene) = (fifo.clone(), fifo.clone());
+    let got = within_20_s("a FIFO scenario", move || {
+        Scenario::load(&scenario).unwrap_err().to_string()
+    });
+    assert_eq!(
+        got,
+        format!("{}: is a FIFO, not a regular file", fifo.display())
+    );
+    let got = within_20_s("a FIFO scene", move || {
+        wivi_sim::Scene::load(&scene).unwrap_err().to_string()
+    });
+    assert_eq!(
+        got,
+        format!("{}: is a FIFO, not a regular file", fifo.display())
+    );
+}

@@ -51,9 +51,13 @@ pub(super) fn read(dir: &Path) -> Result<Dataset, DatasetError> {
     Ok(Dataset { manifest, records })
 }
 
+/// Largest `manifest.json` or `records.json` read, in bytes (a million records take about
+/// 400 MB).
+const MAX_JSON_BYTES: u64 = 4 << 30;
+
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DatasetError> {
-    let text = fs::read_to_string(path)
-        .map_err(|e| DatasetError::new(path, "", format!("cannot read ({e})")))?;
+    let text =
+        crate::io::read_text(path, MAX_JSON_BYTES).map_err(|m| DatasetError::new(path, "", m))?;
     serde_json::from_str(&text).map_err(|e| {
         let what = if e.is_eof() {
             "truncated or incomplete JSON"

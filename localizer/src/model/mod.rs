@@ -91,8 +91,9 @@ impl Model {
                 "missing: not a model directory, or one whose training did not finish",
             ));
         }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| ModelError::new(&path, "", format!("cannot read ({e})")))?;
+        // A FIFO or a link to /dev/zero is refused, not waited on; a model.json is kilobytes.
+        let text =
+            crate::io::read_text(&path, 256 << 20).map_err(|m| ModelError::new(&path, "", m))?;
         // Check the version before the rest, so that a future schema gets the right sentence.
         #[derive(serde::Deserialize)]
         struct Version {

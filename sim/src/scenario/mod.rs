@@ -76,8 +76,8 @@ pub struct Scenario {
 impl Scenario {
     /// Reads, parses and validates a scenario file and its scene.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let source = std::fs::read_to_string(path)
-            .map_err(|e| ScenarioError::new(path, "", format!("cannot read the file ({e})")))?;
+        let source = wivi_localizer::io::read_text(path, crate::scene::MAX_FILE_BYTES)
+            .map_err(|m| ScenarioError::new(path, "", m))?;
         Scenario::parse(&source, path)
     }
 
@@ -91,12 +91,8 @@ impl Scenario {
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let scene_path = base.join(&file.scene);
-        let scene_source = std::fs::read_to_string(&scene_path).map_err(|e| {
-            err(
-                "scene",
-                format!("{}: cannot read the file ({e})", scene_path.display()),
-            )
-        })?;
+        let scene_source = wivi_localizer::io::read_text(&scene_path, crate::scene::MAX_FILE_BYTES)
+            .map_err(|m| err("scene", format!("{}: {m}", scene_path.display())))?;
         let scene =
             Scene::parse(&scene_source, &scene_path).map_err(|e| err("scene", e.to_string()))?;
         let scenario = Scenario {

@@ -79,6 +79,9 @@ pub struct Scene {
     pub survey: SurveySpec,
 }
 
+/// Largest scene or scenario file read, in bytes: the teaching building's is 62 kB.
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
 fn default_ceiling_height() -> f32 {
     3.0
 }
@@ -86,8 +89,8 @@ fn default_ceiling_height() -> f32 {
 impl Scene {
     /// Reads, parses and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::new(path, "", format!("cannot read the file ({e})")))?;
+        let text = wivi_localizer::io::read_text(path, MAX_FILE_BYTES)
+            .map_err(|m| SceneError::new(path, "", m))?;
         Scene::parse(&text, path)
     }
 
