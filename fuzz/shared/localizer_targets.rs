@@ -44,7 +44,10 @@ pub fn dataset(base: &Path, work: &Path, data: &[u8]) -> Result<(), String> {
     }
     // Restore what the last input replaced; the readers write nothing.
     for f in DATASET_FILES {
-        fs::copy(base.join(f), work.join(f)).unwrap();
+        // libFuzzer's timer signal may interrupt a copy: try again.
+        while let Err(e) = fs::copy(base.join(f), work.join(f)) {
+            assert_eq!(e.kind(), std::io::ErrorKind::Interrupted, "{e}");
+        }
     }
     let file = DATASET_FILES[pick as usize % DATASET_FILES.len()];
     fs::write(work.join(file), content).unwrap();

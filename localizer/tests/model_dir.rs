@@ -489,3 +489,25 @@ fn a_model_json_that_is_a_device_or_a_fifo_is_refused_not_read() {
         );
     }
 }
+
+// Found by `fuzz/run.sh` (the model target): a huge photos_per_query overflowed the
+// networks' channel count (a panic in debug builds, a wrong count in release).
+#[test]
+fn a_model_json_with_an_absurd_photo_count_is_refused_naming_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("model");
+    saved(&dir);
+    let path = dir.join("model.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(v["photos_per_query"].as_u64().is_some());
+    v["photos_per_query"] = 9223372036854775807u64.into();
+    fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    assert_eq!(
+        load_err(&dir),
+        format!(
+            "{}: photos_per_query: is 9223372036854775807, more than 100000",
+            path.display()
+        )
+    );
+}

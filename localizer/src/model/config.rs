@@ -12,6 +12,8 @@ use crate::train::TrainSettings;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// Most photos a query may have in a model (a panorama of 100,000 is beyond any robot).
+pub const MAX_PHOTOS_PER_QUERY: usize = 100_000;
 /// Schema version of `model.json` this build writes and the only one it reads (2: training
 /// recipes, the validation error, calibrated networks).
 pub const MODEL_SCHEMA_VERSION: u32 = 2;
@@ -264,6 +266,13 @@ impl ModelConfig {
             (Some(s), Some(p)) => {
                 if s == 0 {
                     return err("photos_per_query", "must be at least 1".into());
+                }
+                // Its networks take 3 channels a photo: past this the count overflows.
+                if s > MAX_PHOTOS_PER_QUERY {
+                    return err(
+                        "photos_per_query",
+                        format!("is {s}, more than {MAX_PHOTOS_PER_QUERY}"),
+                    );
                 }
                 if p.channels != 3 {
                     return err(
