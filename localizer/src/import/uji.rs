@@ -27,7 +27,6 @@ use crate::dataset::{
     DEFAULT_NOT_HEARD, MAX_RSSI_DBM, MIN_RSSI_DBM, SCHEMA_VERSION,
 };
 use std::collections::BTreeMap;
-use std::fs;
 use std::path::{Path, PathBuf};
 
 /// RSSI value of the UJI files for "AP not detected" (README).
@@ -37,6 +36,9 @@ pub const LIBRARY_FLOORS: [i32; 2] = [3, 5];
 /// Time origin of imported datasets: 2016-06-01 00:00, the start of month 01 (June 2016,
 /// README), as (year, month, day).
 pub const EPOCH_DATE: (i64, i64, i64) = (2016, 6, 1);
+/// The largest CSV file read: the published files are at most 2 MB (`tst04rss.csv`); a
+/// thousand times that is not a UJI file.
+const MAX_CSV_BYTES: u64 = 2 << 30;
 
 /// Which sets of a month to import.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -407,14 +409,11 @@ fn read_set(dir: &Path, name: &str, k: &mut Option<usize>) -> Result<Set, Import
 
 /// The rows of a CSV file as fields; `columns` checked when given.
 fn read_rows(path: &PathBuf, columns: Option<usize>) -> Result<Vec<Vec<String>>, ImportError> {
-    let text = fs::read_to_string(path).map_err(|e| {
-        let what = if path.exists() {
-            "cannot be read"
-        } else {
-            "is missing"
-        };
-        ImportError::new(path, None, format!("{what} ({e})"))
-    })?;
+    if !path.exists() {
+        return Err(ImportError::new(path, None, "is missing"));
+    }
+    let text =
+        crate::io::read_text(path, MAX_CSV_BYTES).map_err(|m| ImportError::new(path, None, m))?;
     let mut rows = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line_no = Some(i + 1);

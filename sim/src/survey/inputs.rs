@@ -128,8 +128,11 @@ pub fn check_recording(
     let advice = format!("remove {} or choose another --out", dir.display());
     let read = |name: &str, missing: &str| {
         let path = dir.join(name);
-        std::fs::read_to_string(&path)
-            .map_err(|_| DatasetError::new(&path, "", format!("{missing}; {advice}")))
+        if !path.exists() {
+            return Err(DatasetError::new(&path, "", format!("{missing}; {advice}")));
+        }
+        wivi_localizer::io::read_text(&path, crate::scene::MAX_FILE_BYTES)
+            .map_err(|m| DatasetError::new(&path, "", format!("{m}; {advice}")))
     };
     let path = dir.join(SCENARIO_COPY);
     let copy = read(

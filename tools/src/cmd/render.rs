@@ -186,8 +186,8 @@ pub struct RenderArgs {
 
 /// Reads a conditions file.
 pub fn read_conditions(path: &Path) -> Result<Conditions> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = wivi_localizer::io::read_text(path, wivi_sim::scene::MAX_FILE_BYTES)
+        .map_err(|m| anyhow::anyhow!("{} {m}", path.display()))?;
     Ok(Conditions::from_toml(&text, path)?)
 }
 

@@ -29,6 +29,10 @@ use std::fs::{File, OpenOptions, TryLockError};
 use std::path::{Path, PathBuf};
 use wivi_localizer::io::write_atomic;
 
+/// The largest shard file read: one holds a few kB per job, so 256 MiB is some 10⁵ jobs over
+/// any real sweep.
+const MAX_SHARD_FILE_BYTES: u64 = 256 << 20;
+
 /// One of N parts of a sweep, 1-based.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
@@ -123,8 +127,8 @@ fn read_shards(dir: &Path) -> Result<Vec<(Shard, PathBuf, ShardFile)>> {
             continue;
         };
         let path = e.path();
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
+        let text = wivi_localizer::io::read_text(&path, MAX_SHARD_FILE_BYTES)
+            .map_err(|m| anyhow::anyhow!("{} {m}", path.display()))?;
         let file: ShardFile = serde_json::from_str(&text)
             .with_context(|| format!("{} is not a shard file of wivi sweep", path.display()))?;
         if (file.shard, file.shards) != (shard.index, shard.count) {
