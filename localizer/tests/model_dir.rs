@@ -9,7 +9,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use wivi_localizer::dataset::{DatasetKind, DEFAULT_NOT_HEARD};
 use wivi_localizer::model::{Model, Network};
-use wivi_localizer::train::{plan, TrainSettings};
+use wivi_localizer::train::{plan, LrSchedule, TrainSettings};
 use wivi_localizer::{Dataset, Likelihoods};
 
 fn survey() -> Synth {
@@ -131,6 +131,25 @@ fn a_model_from_before_the_label_spread_setting_reads_as_one_hot_training() {
     let old = Model::load(&dir).unwrap();
     assert_eq!(old.config.training.label_spread_m, 0.0);
     model.config.training.label_spread_m = 0.0;
+    assert_eq!(old.config, model.config);
+}
+
+#[test]
+fn a_model_from_before_the_learning_rate_schedule_reads_as_a_constant_rate() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("model");
+    let mut model = saved(&dir);
+    let path = dir.join("model.json");
+    let json = fs::read_to_string(&path).unwrap();
+    let line = format!(
+        "\"lr_schedule\": \"{}\",",
+        model.config.training.lr_schedule.name()
+    );
+    assert!(json.contains(&line), "{json}");
+    fs::write(&path, json.replace(&line, "")).unwrap();
+    let old = Model::load(&dir).unwrap();
+    assert_eq!(old.config.training.lr_schedule, LrSchedule::Constant);
+    model.config.training.lr_schedule = LrSchedule::Constant;
     assert_eq!(old.config, model.config);
 }
 

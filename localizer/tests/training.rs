@@ -15,7 +15,9 @@ use wivi_localizer::features::Standardize;
 use wivi_localizer::model::Model;
 use wivi_localizer::nets::{LeNet, SeededVarMap};
 use wivi_localizer::train::association::associate;
-use wivi_localizer::train::{plan, train, train_into, Progress, Recipe, Selection, TrainSettings};
+use wivi_localizer::train::{
+    plan, train, train_into, EpochReport, LrSchedule, Progress, Recipe, Selection, TrainSettings,
+};
 use wivi_localizer::Dataset;
 
 #[test]
@@ -580,6 +582,39 @@ fn least_target_entropy(n: usize, spacing_m: f64, spread_m: f64) -> f64 {
             -w.iter().map(|&x| x / sum * (x / sum).ln()).sum::<f64>()
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_cosine_schedule_anneals_the_rate_after_the_same_warm_up_and_a_constant_one_keeps_it() {
+    let data = common::dataset(&line_survey());
+    let run = |schedule| {
+        let s = TrainSettings {
+            lr_schedule: schedule,
+            warmup_epochs: 1,
+            ..line_settings(Recipe::Robust, 0.0)
+        };
+        let mut epochs = Vec::new();
+        let model = train(&data, Path::new("s"), &s, &mut |p| {
+            if let Progress::Epoch(e) = p {
+                epochs.push(e.clone());
+            }
+        })
+        .unwrap();
+        assert_eq!(model.config.training.lr_schedule, schedule);
+        (epochs, s.learning_rate)
+    };
+    let ((constant, rate), (cosine, _)) = (run(LrSchedule::Constant), run(LrSchedule::Cosine));
+    // The warm-up epoch is the same training: same loss, same held-out figures.
+    let figures = |e: &EpochReport| (e.train_loss, e.val_loss, e.val_error_m, e.learning_rate);
+    assert_eq!(figures(&constant[0]), figures(&cosine[0]));
+    assert!(constant.iter().all(|e| e.learning_rate == rate));
+    let lr: Vec<f64> = cosine.iter().map(|e| e.learning_rate).collect();
+    assert!(lr.windows(2).all(|w| w[1] < w[0]), "{lr:?}");
+    if cosine.len() == 12 {
+        assert!(lr[11] < 0.01 * rate, "{lr:?}");
+    }
+    // Past the warm-up the two trainings part.
+    assert_ne!(constant[2].train_loss, cosine[2].train_loss);
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use super::association::{Association, Sample};
 use super::augment::{perturb_photos, perturb_wifi, sample_key, SampleRng};
 use super::calibrate::calibrate;
-use super::{Selection, TrainSettings};
+use super::{LrSchedule, Selection, TrainSettings};
 use crate::dataset::Dataset;
 use crate::model::{InputBuilder, ModelConfig, Network, TrainResult};
 use crate::nets::NetKind;
@@ -47,6 +47,8 @@ pub struct EpochReport {
     pub val_error_m: Option<f64>,
     /// Whether these are the best weights so far (kept).
     pub best: bool,
+    /// The learning rate of the epoch's last step (warm-up and schedule applied).
+    pub learning_rate: f64,
     /// Training throughput over the epoch (features, forward, backward, update), in
     /// samples per second.
     pub samples_per_s: f64,
@@ -354,7 +356,9 @@ pub fn fit(
     let mut keys = Vec::with_capacity(batch_size);
     let targets = soft_targets(&c.cells, settings.label_spread_m)?;
     let warmup_steps = settings.warmup_epochs * train.len().div_ceil(batch_size);
+    let total_steps = settings.epochs * train.len().div_ceil(batch_size);
     let mut step = 0usize;
+    let mut lr = settings.learning_rate;
     for epoch in 1..=settings.epochs {
         order.shuffle(&mut rng);
         let start = Instant::now();
@@ -372,9 +376,10 @@ pub fn fit(
                         .map(|&i| sample_key(settings.seed, kind as u64, epoch as u64, i as u64)),
                 );
             }
-            if warmup_steps > 0 {
-                let share = ((step + 1) as f64 / warmup_steps as f64).min(1.0);
-                opt.set_learning_rate(settings.learning_rate * share);
+            if warmup_steps > 0 || settings.lr_schedule != LrSchedule::Constant {
+                lr = settings.learning_rate
+                    * settings.lr_schedule.share(step, warmup_steps, total_steps);
+                opt.set_learning_rate(lr);
             }
             step += 1;
             let made = Instant::now();
@@ -435,6 +440,7 @@ pub fn fit(
             val_accuracy: evaluated.map(|e| e.accuracy),
             val_error_m: evaluated.map(|e| e.error_m),
             best: is_best,
+            learning_rate: lr,
             samples_per_s: train.len() as f64 / seconds.max(1e-9),
             input_share: input_s / seconds.max(1e-9),
         });

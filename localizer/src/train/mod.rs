@@ -12,6 +12,6 @@ mod settings;
 
 pub use fit::EpochReport;
 pub use plan::{plan, Plan};
-pub use recipe::{PhotoAugment, Recipe, RecipeOverrides, Selection, WifiAugment};
+pub use recipe::{LrSchedule, PhotoAugment, Recipe, RecipeOverrides, Selection, WifiAugment};
 pub use run::{train, train_into, Progress, TrainError};
 pub use settings::*;

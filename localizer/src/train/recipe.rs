@@ -45,6 +45,56 @@ impl fmt::Display for Recipe {
     }
 }
 
+/// How the learning rate changes after the warm-up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LrSchedule {
+    /// It stays at its value (the paper says nothing of a schedule; models from before the
+    /// setting existed).
+    #[default]
+    Constant,
+    /// Cosine annealing from its value at the end of the warm-up to zero at the last step of
+    /// the last epoch (Loshchilov & Hutter, "SGDR: stochastic gradient descent with warm
+    /// restarts", ICLR 2017, without the restarts): a short training ends on small steps
+    /// instead of stopping mid-stride.
+    Cosine,
+}
+
+impl LrSchedule {
+    /// The schedule called `name` in a scenario or on the command line.
+    pub fn from_name(name: &str) -> Option<LrSchedule> {
+        match name {
+            "constant" => Some(LrSchedule::Constant),
+            "cosine" => Some(LrSchedule::Cosine),
+            _ => None,
+        }
+    }
+
+    /// Its name in a scenario, `model.json` and the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            LrSchedule::Constant => "constant",
+            LrSchedule::Cosine => "cosine",
+        }
+    }
+
+    /// The share of the learning rate at optimizer step `step` (0-based) of `total`, of which
+    /// the first `warmup` rise linearly from one step's share to the whole.
+    pub fn share(self, step: usize, warmup: usize, total: usize) -> f64 {
+        if step < warmup {
+            return (step + 1) as f64 / warmup as f64;
+        }
+        match self {
+            LrSchedule::Constant => 1.0,
+            LrSchedule::Cosine if total > warmup => {
+                let t = (step - warmup) as f64 / (total - warmup) as f64;
+                0.5 * (1.0 + (std::f64::consts::PI * t.min(1.0)).cos())
+            }
+            LrSchedule::Cosine => 1.0,
+        }
+    }
+}
+
 /// How the epoch whose weights are kept is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -233,6 +283,8 @@ pub struct RecipeOverrides {
     pub calibrate: Option<bool>,
     /// Epochs of learning-rate warm-up.
     pub warmup_epochs: Option<usize>,
+    /// [`super::TrainSettings::lr_schedule`].
+    pub lr_schedule: Option<LrSchedule>,
     /// [`WifiAugment::ap_vanish_max`].
     pub ap_vanish_max: Option<f64>,
     /// [`WifiAugment::ap_offset_db`].
@@ -275,6 +327,7 @@ impl RecipeOverrides {
         set(&mut s.selection, self.selection);
         set(&mut s.calibrate, self.calibrate);
         set(&mut s.warmup_epochs, self.warmup_epochs);
+        set(&mut s.lr_schedule, self.lr_schedule);
         set(&mut s.photo_order_from_deg, self.photo_order_from_deg);
         set(&mut s.label_spread_m, self.label_spread_m);
         let (w, p) = (&mut s.wifi_augment, &mut s.photo_augment);
@@ -290,5 +343,32 @@ impl RecipeOverrides {
         set(&mut p.occlusion, self.occlusion);
         set(&mut p.blur_px, self.blur_px);
         set(&mut p.viewpoint_m, self.viewpoint_m);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LrSchedule;
+
+    #[test]
+    fn the_warm_up_rises_then_a_cosine_schedule_anneals_to_zero_and_a_constant_one_stays() {
+        let (warmup, total) = (4, 20);
+        for s in [LrSchedule::Constant, LrSchedule::Cosine] {
+            assert_eq!(s.share(0, warmup, total), 0.25);
+            assert_eq!(s.share(3, warmup, total), 1.0);
+            assert_eq!(s.share(4, warmup, total), 1.0);
+        }
+        let c = |step| LrSchedule::Cosine.share(step, warmup, total);
+        // Half-way through the steps after the warm-up: half the rate.
+        assert!((c(12) - 0.5).abs() < 1e-12, "{}", c(12));
+        assert!(c(19) < 0.01 && c(19) > 0.0, "{}", c(19));
+        assert!((4..19).all(|i| c(i + 1) < c(i)));
+        assert!((0..total)
+            .all(|i| LrSchedule::Constant.share(i, warmup, total) == (i.min(3) + 1) as f64 / 4.0));
+        // No warm-up: the first step has the whole rate.
+        assert_eq!(LrSchedule::Cosine.share(0, 0, 10), 1.0);
+        assert_eq!(LrSchedule::from_name("cosine"), Some(LrSchedule::Cosine));
+        assert_eq!(LrSchedule::from_name("step"), None);
+        assert_eq!(LrSchedule::Cosine.name(), "cosine");
     }
 }

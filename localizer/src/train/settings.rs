@@ -1,6 +1,6 @@
 //! Training settings: everything that makes a training run what it is, stored in the model.
 
-use super::recipe::{PhotoAugment, Recipe, Selection, WifiAugment};
+use super::recipe::{LrSchedule, PhotoAugment, Recipe, Selection, WifiAugment};
 use crate::features::{floor_dbm_problem, FeatureSettings};
 use crate::model::{MAX_INPUT_SIDE, MIN_INPUT_SIDE};
 use serde::{Deserialize, Serialize};
@@ -26,6 +26,10 @@ pub const PHOTO_ORDER_FROM_DEG: f64 = -45.0;
 /// third of the surveyed point's target. Chosen over 0 and 2 m on `wivi sweep` days with
 /// three training seeds (BENCHMARKS.md, "Robust learning", stop 13), never on test days.
 pub const LABEL_SPREAD_M: f64 = 1.0;
+/// The robust recipe's [`TrainSettings::lr_schedule`]: constant. Cosine annealing gave
+/// better held-out survey figures and worse sweep days (BENCHMARKS.md, "Stop 14").
+pub const LR_SCHEDULE: LrSchedule = LrSchedule::Constant;
+
 /// Largest [`TrainSettings::label_spread_m`], in metres: beyond a building's corridor width
 /// the targets no longer say where the sample was.
 pub const MAX_LABEL_SPREAD_M: f64 = 10.0;
@@ -56,6 +60,10 @@ pub struct TrainSettings {
     pub warmup_epochs: usize,
     /// AdamW learning rate (Loshchilov & Hutter 2019; 1e-3 is Adam's default, Kingma & Ba).
     pub learning_rate: f64,
+    /// How the learning rate changes after the warm-up, over the `epochs` (early stopping
+    /// does not shorten the schedule). Absent in models from before it existed: constant.
+    #[serde(default)]
+    pub lr_schedule: LrSchedule,
     /// AdamW decoupled weight decay (0.01, PyTorch's and candle-nn's default).
     pub weight_decay: f64,
     /// (WiFi group, photo group) pairs drawn per surveyed point; `None` for all of them
@@ -126,6 +134,7 @@ impl TrainSettings {
                 recipe,
                 val_fraction: 0.0,
                 warmup_epochs: 0,
+                lr_schedule: LrSchedule::Constant,
                 selection: Selection::Last,
                 calibrate: false,
                 wifi_augment: WifiAugment::NONE,
@@ -313,6 +322,7 @@ impl Default for TrainSettings {
             batch_size: 32,
             warmup_epochs: 1,
             learning_rate: 1e-3,
+            lr_schedule: LR_SCHEDULE,
             weight_decay: 1e-2,
             pairs_per_point: Some(DEFAULT_PAIRS_PER_POINT),
             val_fraction: 0.2,

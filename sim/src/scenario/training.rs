@@ -5,7 +5,7 @@
 use super::{Seeds, TestSettings};
 use serde::{Deserialize, Serialize};
 use wivi_localizer::features::{Padding, Standardize};
-use wivi_localizer::train::{Recipe, RecipeOverrides, Selection, TrainSettings};
+use wivi_localizer::train::{LrSchedule, Recipe, RecipeOverrides, Selection, TrainSettings};
 
 /// (WiFi group, photo group) pairs drawn per surveyed point: a count, or `"all"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,6 +33,8 @@ pub struct TrainingSpec {
     pub warmup_epochs: Option<usize>,
     /// AdamW learning rate.
     pub learning_rate: Option<f64>,
+    /// How the learning rate changes after the warm-up: `constant`, `cosine`.
+    pub lr_schedule: Option<String>,
     /// AdamW weight decay.
     pub weight_decay: Option<f64>,
     /// Share of each point's WiFi and photo groups held out for validation, in [0, 1).
@@ -107,6 +109,16 @@ impl TrainingSpec {
                 ),
             );
         }
+        if let Some(r) = self
+            .lr_schedule
+            .as_deref()
+            .filter(|r| LrSchedule::from_name(r).is_none())
+        {
+            return bad(
+                "lr_schedule",
+                format!("\"{r}\" is not a schedule (schedules: \"cosine\", \"constant\")"),
+            );
+        }
         if let Some(PairCount::Word(w)) = &self.pairs_per_point {
             if w != "all" {
                 return bad(
@@ -167,6 +179,7 @@ impl TrainingSpec {
             selection: self.selection.as_deref().and_then(Selection::from_name),
             calibrate: self.calibrate,
             warmup_epochs: self.warmup_epochs,
+            lr_schedule: self.lr_schedule.as_deref().and_then(LrSchedule::from_name),
             ap_vanish_max: self.ap_vanish_max,
             ap_offset_db: self.ap_offset_db,
             scan_noise_db: self.scan_noise_db,
@@ -251,6 +264,7 @@ mod tests {
         assert_eq!(field("learning_rate = 0.0"), "learning_rate");
         assert_eq!(field("recipe = \"fast\""), "recipe");
         assert_eq!(field("selection = \"best\""), "selection");
+        assert_eq!(field("lr_schedule = \"step\""), "lr_schedule");
         assert_eq!(field("ap_vanish_max = -0.1"), "ap_vanish_max");
         assert_eq!(field("missed_reading = 1.0"), "missed_reading");
         assert_eq!(field("ap_offset_db = nan"), "ap_offset_db");

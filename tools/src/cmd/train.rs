@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use wivi_localizer::features::{FeatureSettings, Padding, Standardize, DEFAULT_FLOOR_DBM};
 use wivi_localizer::out_dir::check_apart;
 use wivi_localizer::train::{
-    train_into, Progress, Recipe, RecipeOverrides, Selection, TrainSettings, DEFAULT_MAX_APS,
-    DEFAULT_PAIRS_PER_POINT, DEFAULT_PHOTOS_PER_QUERY, DEFAULT_SCANS_PER_QUERY,
+    train_into, LrSchedule, Progress, Recipe, RecipeOverrides, Selection, TrainSettings,
+    DEFAULT_MAX_APS, DEFAULT_PAIRS_PER_POINT, DEFAULT_PHOTOS_PER_QUERY, DEFAULT_SCANS_PER_QUERY,
 };
 use wivi_localizer::Dataset;
 
@@ -48,6 +48,15 @@ pub enum SelectionArg {
     ValLoss,
     /// The last epoch.
     Last,
+}
+
+/// How the learning rate changes after the warm-up.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum LrScheduleArg {
+    /// It stays at its value.
+    Constant,
+    /// Cosine annealing to zero at the last epoch's end.
+    Cosine,
 }
 
 /// Arguments of `wivi train`.
@@ -93,6 +102,9 @@ pub struct TrainArgs {
     /// Epochs of linear learning-rate warm-up [default: robust 1, paper 0].
     #[arg(long)]
     pub warmup_epochs: Option<usize>,
+    /// How the learning rate changes after the warm-up [default: constant in both recipes].
+    #[arg(long, value_enum)]
+    pub lr_schedule: Option<LrScheduleArg>,
     /// Which epoch's weights are kept [default: robust val-error, paper last].
     #[arg(long, value_enum)]
     pub selection: Option<SelectionArg>,
@@ -112,7 +124,7 @@ pub struct TrainArgs {
     /// Probability a training reading is missed [default: robust 0.05, paper 0].
     #[arg(long)]
     pub missed_reading: Option<f64>,
-    /// σ of a training photo's exposure change, in stops [default: robust 0.5, paper 0].
+    /// σ of a training photo's exposure change, in stops [default: robust 0.3, paper 0].
     #[arg(long)]
     pub exposure_stops: Option<f64>,
     /// σ of a training photo's per-channel gain, in stops [default: robust 0.1, paper 0].
@@ -240,6 +252,10 @@ impl TrainArgs {
             }),
             calibrate: self.calibrate,
             warmup_epochs: self.warmup_epochs,
+            lr_schedule: self.lr_schedule.map(|l| match l {
+                LrScheduleArg::Constant => LrSchedule::Constant,
+                LrScheduleArg::Cosine => LrSchedule::Cosine,
+            }),
             ap_vanish_max: self.ap_vanish_max,
             ap_offset_db: self.ap_offset_db,
             scan_noise_db: self.scan_noise_db,
@@ -280,10 +296,11 @@ fn print(p: &Progress) {
                 _ => "no validation".to_string(),
             };
             println!(
-                "{} epoch {:>3}/{}: loss {:.4} acc {} | {val} | {:.0} samples/s ({:.1}% making inputs){}",
+                "{} epoch {:>3}/{}: lr {:.1e} loss {:.4} acc {} | {val} | {:.0} samples/s ({:.1}% making inputs){}",
                 e.net,
                 e.epoch,
                 e.epochs,
+                e.learning_rate,
                 e.train_loss,
                 pct(e.train_accuracy),
                 e.samples_per_s,

@@ -8,7 +8,7 @@ use wivi_localizer::evaluation::Evaluation;
 use wivi_localizer::features::{Padding, Standardize};
 use wivi_localizer::metrics::PaperMethod;
 use wivi_localizer::train::association::held_out;
-use wivi_localizer::train::{Recipe, Selection, TrainSettings};
+use wivi_localizer::train::{LrSchedule, Recipe, Selection, TrainSettings};
 
 fn m2(v: f64) -> String {
     format!("{v:.2}")
@@ -295,7 +295,7 @@ fn training_rows(
     };
     format!(
         "| training recipe | `{}` ({}) |\n\
-         | training | at most {} epochs, {selection}; batch {}, AdamW {}; {pairs} (WiFi group, photo group) \
+         | training | at most {} epochs, {selection}; batch {}, AdamW {}{}; {pairs} (WiFi group, photo group) \
          pairs drawn per point of the {all_pairs} training pairs this survey has ({wifi_groups} × {photo_groups} groups, \
          after {:.0}% of each point's groups were held out for validation), where the paper trains on all 100 × 100 = 10,000 of its survey's |\n\
          | targets | {targets} |\n\
@@ -309,6 +309,10 @@ fn training_rows(
         st.epochs,
         st.batch_size,
         st.learning_rate,
+        match st.lr_schedule {
+            LrSchedule::Constant => "",
+            LrSchedule::Cosine => " annealed to 0 over the epochs (cosine)",
+        },
         100.0 * st.val_fraction,
         if st.calibrate && st.val_fraction > 0.0 {
             "each network's logits divided by a temperature T fitted on the held-out groups (Guo et al., ICML 2017), never below 1"
