@@ -61,7 +61,12 @@ pub const EVALUATION: OutputKind = OutputKind {
             .and_then(|b| serde_json::from_slice::<MetricsFile>(&b).ok())
             .is_some()
     },
-    writes: &["metrics.json", "estimates.json", "report.md"],
+    writes: &[
+        "metrics.json",
+        "estimates.json",
+        "likelihoods.json",
+        "report.md",
+    ],
 };
 
 /// Refuses `dir` as the output of `kind` unless it does not exist, is empty, or holds wivi's

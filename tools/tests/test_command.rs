@@ -217,3 +217,69 @@ fn knn_refuses_queries_of_another_building_in_the_sentence_a_model_uses() {
     );
     assert!(!tmp.path().join("report").exists(), "a report was written");
 }
+
+/// `DIR/likelihoods.json`, read back.
+fn likelihoods(dir: &Path) -> wivi_localizer::evaluation::LikelihoodsFile {
+    serde_json::from_slice(&std::fs::read(dir.join("likelihoods.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn likelihoods_json_holds_each_querys_vectors_and_final_gives_double_layers_cell() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (sd, qd, md) = fixtures(tmp.path(), false);
+    let out = evaluate_args(&args(tmp.path(), Some(md), qd.clone(), Some(sd.clone()))).unwrap();
+    let report = tmp.path().join("report");
+    let l = likelihoods(&report);
+    assert_eq!(Some(&l), out.likelihoods.as_ref());
+    assert_eq!(l.problem(), None);
+    assert_eq!(l.vectors, ["p_w", "p_v", "p_wv", "p_wvm", "final"]);
+    assert_eq!(l.cells.len(), 3);
+    let est = &out.estimates;
+    assert_eq!(l.queries.len(), est.n_test);
+    let dl = &est.methods["double_layer"];
+    let hadamard = &est.methods["hadamard"];
+    for (i, q) in l.queries.iter().enumerate() {
+        assert_eq!(q.record, est.truth.record_id[i]);
+        for name in wivi_localizer::evaluation::VECTORS {
+            let v = q.vector(name).unwrap();
+            assert_eq!(v.len(), 3, "{name}");
+            let sum: f64 = v.iter().map(|&p| p as f64).sum();
+            assert!((sum - 1.0).abs() < 1e-5, "query {i}: {name} sums to {sum}");
+        }
+        let argmax = |name: &str| wivi_localizer::fusion::argmax(q.vector(name).unwrap());
+        assert_eq!(argmax("final"), dl.cell[i], "query {i}");
+        assert_eq!(argmax("p_wvm"), hadamard.cell[i], "query {i}");
+        assert_eq!(argmax("p_w"), est.methods["wifi"].cell[i], "query {i}");
+    }
+    // The same inputs give the same bytes.
+    let bytes = std::fs::read(report.join("likelihoods.json")).unwrap();
+    let again = tmp.path().join("again");
+    let a = TestArgs {
+        out: again.clone(),
+        ..args(tmp.path(), Some(tmp.path().join("model")), qd.clone(), None)
+    };
+    evaluate_args(&a).unwrap();
+    assert!(std::fs::read(again.join("likelihoods.json")).unwrap() == bytes);
+    // k-NN alone into the same directory: no likelihoods, and the old file is gone with the
+    // estimates it went with.
+    let knn_only = args(tmp.path(), None, qd, Some(sd));
+    assert!(evaluate_args(&knn_only).unwrap().likelihoods.is_none());
+    assert!(report.join("estimates.json").exists());
+    assert!(!report.join("likelihoods.json").exists());
+}
+
+#[test]
+fn a_wifi_only_model_stores_p_w_and_nulls() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, qd, md) = fixtures(tmp.path(), true);
+    evaluate_args(&args(tmp.path(), Some(md), qd, None)).unwrap();
+    let l = likelihoods(&tmp.path().join("report"));
+    assert_eq!(l.problem(), None);
+    assert_eq!(l.queries.len(), 6);
+    for q in &l.queries {
+        assert_eq!(q.p_w.len(), 3);
+        assert!(q.p_v.is_none() && q.p_wv.is_none() && q.p_wvm.is_none() && q.final_.is_none());
+    }
+    let text = std::fs::read_to_string(tmp.path().join("report/likelihoods.json")).unwrap();
+    assert!(text.contains("\"p_v\":null") && text.contains("\"final\":null"));
+}

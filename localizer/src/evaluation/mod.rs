@@ -1,10 +1,13 @@
 //! Running every method on a query dataset: per-method figures and per-query estimates, for
 //! `metrics.json`, the table and the report's plots.
 
+mod likelihoods;
 mod report;
 
+pub use likelihoods::{CellCentre, LikelihoodsFile, QueryLikelihoods, LIKELIHOODS_SCHEMA, VECTORS};
 pub use report::{
-    format_table, write_report, EstimatesFile, MethodEstimates, MetricsFile, TruthColumns,
+    format_table, write_evaluation, write_report, EstimatesFile, MethodEstimates, MetricsFile,
+    TruthColumns, LIKELIHOODS_FILE,
 };
 
 use crate::dataset::{Cell, Dataset};

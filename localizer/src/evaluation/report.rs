@@ -1,7 +1,8 @@
 //! The evaluation's files: `metrics.json` (the end-to-end issue's schema), `estimates.json`
-//! (every method's estimate per query, for trajectory and CDF plots), and the printed table.
+//! (every method's estimate per query, for trajectory and CDF plots), `likelihoods.json` (the
+//! likelihood vectors behind them) and the printed table.
 
-use super::Evaluation;
+use super::{Evaluation, LikelihoodsFile};
 use crate::io::write_atomic;
 use crate::metrics::{cdf, paper_figures, PaperFigures, Summary};
 use serde::{Deserialize, Serialize};
@@ -145,6 +146,34 @@ pub fn write_report(
         &dir.join("estimates.json"),
         &json(serde_json::to_vec(estimates)),
     )
+}
+
+/// Name of the likelihood vectors' file beside `estimates.json` ([`LikelihoodsFile`]).
+pub const LIKELIHOODS_FILE: &str = "likelihoods.json";
+
+/// [`write_report`], then `likelihoods.json` (compact) when the evaluation used a model. An
+/// older `likelihoods.json` is removed first, so that a crash or a k-NN-only evaluation never
+/// leaves one beside estimates of another evaluation: the file is there only when it matches.
+pub fn write_evaluation(
+    dir: &Path,
+    metrics: &MetricsFile,
+    estimates: &EstimatesFile,
+    likelihoods: Option<&LikelihoodsFile>,
+) -> std::io::Result<()> {
+    crate::out_dir::check_out_dir(dir, &crate::out_dir::EVALUATION)
+        .map_err(|m| std::io::Error::other(format!("{}: {m}", dir.display())))?;
+    let path = dir.join(LIKELIHOODS_FILE);
+    match std::fs::remove_file(&path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+        _ => {}
+    }
+    write_report(dir, metrics, estimates)?;
+    if let Some(l) = likelihoods {
+        let mut bytes = serde_json::to_vec(l).expect("likelihoods always serialize");
+        bytes.push(b'\n');
+        write_atomic(&path, &bytes)?;
+    }
+    Ok(())
 }
 
 /// The table of methods × figures, one line per method in evaluation order. The floor

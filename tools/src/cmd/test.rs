@@ -1,5 +1,5 @@
 //! `wivi test`: every localization method on a query dataset; `metrics.json`,
-//! `estimates.json` and a table of methods × figures.
+//! `estimates.json`, `likelihoods.json` (with a model) and a table of methods × figures.
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use wivi_localizer::dataset::align::{mismatch, Reference};
 use wivi_localizer::dataset::{Cell, DatasetKind};
 use wivi_localizer::evaluation::{
-    evaluate, format_table, write_report, EstimatesFile, Evaluation, EvaluationInput, MetricsFile,
+    evaluate, format_table, write_evaluation, EstimatesFile, Evaluation, EvaluationInput,
+    LikelihoodsFile, MetricsFile, LIKELIHOODS_FILE,
 };
 use wivi_localizer::features::floor_dbm_problem;
 use wivi_localizer::methods::{
@@ -27,7 +28,8 @@ pub struct TestArgs {
     /// Query dataset directory.
     #[arg(long)]
     pub data: PathBuf,
-    /// Report directory: metrics.json and estimates.json are written there.
+    /// Report directory: metrics.json, estimates.json and (with --model) likelihoods.json
+    /// are written there.
     #[arg(long)]
     pub out: PathBuf,
     /// Survey dataset directory, for the k-NN fingerprinting baseline.
@@ -49,11 +51,19 @@ pub struct TestArgs {
 /// Runs `wivi test`: evaluates, writes the report files, prints the table.
 pub fn run(args: TestArgs) -> Result<()> {
     let e = evaluate_args(&args)?;
+    let mut files = vec![
+        args.out.join("metrics.json"),
+        args.out.join("estimates.json"),
+    ];
+    if e.likelihoods.is_some() {
+        files.push(args.out.join(LIKELIHOODS_FILE));
+    }
+    let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    let (last, rest) = names.split_last().expect("two files at least");
     let text = format!(
-        "{}wrote {} and {}\n",
+        "{}wrote {} and {last}\n",
         format_table(&e.evaluation),
-        args.out.join("metrics.json").display(),
-        args.out.join("estimates.json").display()
+        rest.join(", ")
     );
     // A closed pipe (`wivi test ... | head`) is not an error of the evaluation.
     match std::io::stdout().lock().write_all(text.as_bytes()) {
@@ -71,6 +81,8 @@ pub struct TestOutcome {
     pub metrics: MetricsFile,
     /// The per-query estimates written to `estimates.json`.
     pub estimates: EstimatesFile,
+    /// The per-query likelihood vectors written to `likelihoods.json`; `None` without a model.
+    pub likelihoods: Option<LikelihoodsFile>,
 }
 
 /// Evaluates the methods `args` asks for and writes the report files.
@@ -144,7 +156,7 @@ pub fn evaluate_args(args: &TestArgs) -> Result<TestOutcome> {
         &args.data,
         &args.methods,
     )?;
-    write_report(&args.out, &outcome.metrics, &outcome.estimates)
+    write_outcome(&args.out, &outcome)
         .with_context(|| format!("cannot write the report into {}", args.out.display()))?;
     Ok(outcome)
 }
@@ -203,13 +215,28 @@ pub fn evaluate_dataset(
         p.scenario.clone()
     };
     let metrics = MetricsFile::new(&scenario, p.seed, &evaluation);
-    let ids = queries.records.iter().map(|r| r.id).collect();
+    let ids: Vec<usize> = queries.records.iter().map(|r| r.id).collect();
+    let likelihoods = likelihoods
+        .as_deref()
+        .map(|l| LikelihoodsFile::new(&cells, &ids, l));
     let estimates = EstimatesFile::new(&evaluation, ids);
     Ok(TestOutcome {
         evaluation,
         metrics,
         estimates,
+        likelihoods,
     })
+}
+
+/// Writes the files of `outcome` into `dir` atomically: `metrics.json`, `estimates.json` and,
+/// when a model was used, `likelihoods.json` ([`write_evaluation`]).
+pub fn write_outcome(dir: &Path, outcome: &TestOutcome) -> std::io::Result<()> {
+    write_evaluation(
+        dir,
+        &outcome.metrics,
+        &outcome.estimates,
+        outcome.likelihoods.as_ref(),
+    )
 }
 
 /// The model's cells and its likelihoods for every record of `queries` (read from

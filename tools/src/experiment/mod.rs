@@ -10,7 +10,7 @@
 //! OUT/survey/            survey dataset (the survey day)
 //! OUT/model/             trained model (f_w, f_v, f_wv)
 //! OUT/test/DAY/          query dataset of each test day
-//! OUT/results/DAY/       metrics.json and estimates.json of each test day
+//! OUT/results/DAY/       metrics.json, estimates.json and likelihoods.json of each test day
 //! OUT/report/            the report on the main (last) test day: metrics.json, report.md, PNGs
 //! OUT/sweep/             `wivi sweep`: its query datasets, sweep.json, sweep.png
 //! ```
@@ -242,7 +242,7 @@ impl Experiment {
             let t = Instant::now();
             let outcome = self.evaluate(&trained, &queries, &dir)?;
             let res = self.layout.results(&day.name);
-            wivi_localizer::evaluation::write_report(&res, &outcome.metrics, &outcome.estimates)
+            crate::cmd::test::write_outcome(&res, &outcome)
                 .with_context(|| format!("cannot write {}", res.display()))?;
             times.add(format!("evaluation {}", day.name), t);
             results.push(DayResult {
