@@ -4,6 +4,7 @@ pub mod aliasing;
 pub mod bench;
 pub mod cmd;
 pub mod experiment;
+pub mod explain;
 pub mod plot;
 pub mod progress;
 pub mod report;

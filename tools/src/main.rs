@@ -47,6 +47,9 @@ enum Command {
     Import(wivi::cmd::import::ImportCmd),
     /// Run every localization method on a query dataset: metrics.json and a table.
     Test(wivi::cmd::test::TestArgs),
+    /// Likelihood maps of one query of a run: p_w, p_v, p_wv, their product and the final
+    /// vector on the floor plan, with the truth and every method's estimate (PNG).
+    Explain(wivi::cmd::explain::ExplainArgs),
     /// Train the localizer's networks (f_w, f_v, f_wv) on a survey dataset.
     Train(wivi::cmd::train::TrainArgs),
     /// The paper's experiment end to end: survey, training, test days, every method, report.
@@ -90,6 +93,7 @@ fn main() -> ExitCode {
         Command::Bench(c) => wivi::cmd::bench::run(c),
         Command::Import(c) => wivi::cmd::import::run(c),
         Command::Test(a) => wivi::cmd::test::run(a),
+        Command::Explain(a) => wivi::cmd::explain::run(a),
         Command::Train(a) => wivi::cmd::train::run(a),
         Command::Run(a) => wivi::cmd::run::run(a),
         Command::Sweep(a) => wivi::cmd::sweep::run(a),

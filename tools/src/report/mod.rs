@@ -1,9 +1,11 @@
 //! The report of a run (`OUT/report/`): `metrics.json` and `estimates.json` of the main test
 //! day (the schema: `docs/metrics.md`), `report.md`, and the paper's figures made from wivi's
-//! data (PNG). Every file is a pure function of the run's datasets and model: the same run
+//! data (PNG), and likelihood maps of a few test points of every test day ([`maps`]). Every
+//! file is a pure function of the run's datasets and model: the same run
 //! gives the same bytes.
 
 pub mod charts;
+pub mod maps;
 mod markdown;
 pub mod trajectory;
 pub mod views;
@@ -201,7 +203,8 @@ pub fn write(
             (&r.day, &scenario.survey_day().name),
         )?;
     }
-    let text = markdown::report_md(exp, trained, results, main);
+    let mut text = markdown::report_md(exp, trained, results, main);
+    text.push_str(&maps::write_maps(exp, results, dir)?);
     wivi_localizer::io::write_atomic(&dir.join("report.md"), text.as_bytes())
         .with_context(|| format!("cannot write {}", dir.join("report.md").display()))
 }
