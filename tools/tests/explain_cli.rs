@@ -301,3 +301,20 @@ fn bad_runs_days_queries_and_likelihood_files_get_one_sentence() {
     succeed(&mut explain_cmd(&run, "day90", "0", &png));
     assert!(png.exists());
 }
+
+#[test]
+fn a_wifi_only_likelihood_file_gets_its_one_panel_beside_the_legend() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = copy_run(&tmp.path().join("run"));
+    let lp = run.join("results/day90/likelihoods.json");
+    let mut l: LikelihoodsFile = read_json(&lp);
+    for q in &mut l.queries {
+        (q.p_v, q.p_wv, q.p_wvm, q.final_) = (None, None, None, None);
+    }
+    fs::write(&lp, serde_json::to_vec(&l).unwrap()).unwrap();
+    let png = tmp.path().join("wifi.png");
+    succeed(&mut explain_cmd(&run, "day90", "1", &png));
+    // One row: p_w and the legend.
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (1996, 618));
+}
