@@ -85,7 +85,6 @@ fn decade(k: i32) -> String {
         0 => "1".into(),
         -1 => "0.1".into(),
         -2 => "0.01".into(),
-        k if k > 0 => format!("1e{k}"),
         k => format!("1e{k}"),
     }
 }
@@ -105,10 +104,7 @@ fn groups(estimates: &[MethodEstimate]) -> Vec<Group<'_>> {
     let mut out: Vec<Group> = Vec::new();
     let key = |e: &MethodEstimate| ((e.x_m * 100.0).round(), (e.y_m * 100.0).round());
     for e in estimates {
-        match out.iter_mut().find(|g| {
-            let f = g.methods[0];
-            key(f) == key(e)
-        }) {
+        match out.iter_mut().find(|g| key(g.methods[0]) == key(e)) {
             Some(g) => g.methods.push(e),
             None => out.push(Group {
                 letter: letter(out.len()),
@@ -209,7 +205,8 @@ fn square_m(cells: &[CellCentre]) -> f64 {
     (0.92 * nearest[nearest.len() / 2]).min(MAX_SQUARE_M)
 }
 
-/// The figure's size in pixels, for a query with (`visual`) or without the visual vectors.
+/// The figure's size in pixels: two panels a row (the legend in the slot after the last),
+/// under the title.
 pub fn size_px(view: &QueryView) -> (u32, u32) {
     let world = World::new(view.scene);
     let (pw, ph) = FloorPlan::new(view.scene, &world, style(String::new())).size_px();
