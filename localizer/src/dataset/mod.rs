@@ -18,7 +18,7 @@ pub use error::DatasetError;
 pub use manifest::{
     Cell, DatasetKind, Frame, ImageSpec, Manifest, Provenance, DEFAULT_NOT_HEARD, SCHEMA_VERSION,
 };
-pub use reader::{cell_problem, read_manifest};
+pub use reader::{cell_problem, read_entries, read_manifest, read_record};
 pub use record::{Photos, Pose, Record, RecordEntry, RssiMatrix};
 pub use writer::DatasetWriter;
 

@@ -29,6 +29,18 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, DatasetError> {
 }
 
 pub(super) fn read(dir: &Path) -> Result<Dataset, DatasetError> {
+    let (manifest, entries) = read_entries(dir)?;
+    let records = entries
+        .iter()
+        .enumerate()
+        .map(|(i, e)| read_record(dir, &manifest, i, e))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Dataset { manifest, records })
+}
+
+/// Reads and validates `dir`'s manifest and its list of records, without the records' data
+/// files: for reading a dataset record by record ([`read_record`]) in bounded memory.
+pub fn read_entries(dir: &Path) -> Result<(Manifest, Vec<RecordEntry>), DatasetError> {
     let manifest = read_manifest(dir)?;
     let path = dir.join("records.json");
     let entries: Vec<RecordEntry> = read_json(&path)?;
@@ -43,12 +55,7 @@ pub(super) fn read(dir: &Path) -> Result<Dataset, DatasetError> {
             ),
         ));
     }
-    let records = entries
-        .iter()
-        .enumerate()
-        .map(|(i, e)| read_record(dir, &manifest, i, e))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(Dataset { manifest, records })
+    Ok((manifest, entries))
 }
 
 /// Largest `manifest.json` or `records.json` read, in bytes (a million records take about
@@ -137,7 +144,9 @@ pub(super) fn validate_manifest(m: &Manifest, path: &Path) -> Result<(), Dataset
     Ok(())
 }
 
-fn read_record(
+/// Reads and validates record `i` of the dataset in `dir` (manifest `m`, list entry `e`,
+/// from [`read_entries`]): its RSSI file and photo strip.
+pub fn read_record(
     dir: &Path,
     m: &Manifest,
     i: usize,
