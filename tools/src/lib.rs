@@ -7,6 +7,7 @@ pub mod experiment;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod ros2;
 pub mod sweep;
 pub mod threads;
 

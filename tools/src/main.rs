@@ -42,7 +42,10 @@ enum Command {
     /// Benchmarks: speed figures for BENCHMARKS.md.
     #[command(subcommand)]
     Bench(wivi::cmd::bench::BenchCmd),
-    /// Import recorded data (the UJI long-term WiFi data) into the dataset format.
+    /// Export a run or a dataset for other tools (MCAP for ROS 2).
+    #[command(subcommand)]
+    Export(wivi::cmd::export::ExportCmd),
+    /// Import recorded data (the UJI long-term WiFi data, a ROS 2 bag) into the dataset format.
     #[command(subcommand)]
     Import(wivi::cmd::import::ImportCmd),
     /// Run every localization method on a query dataset: metrics.json and a table.
@@ -88,6 +91,7 @@ fn main() -> ExitCode {
         Command::Camera(c) => wivi::cmd::camera::run(c),
         Command::Radio(c) => wivi::cmd::radio::run(c),
         Command::Bench(c) => wivi::cmd::bench::run(c),
+        Command::Export(c) => wivi::cmd::export::run(c),
         Command::Import(c) => wivi::cmd::import::run(c),
         Command::Test(a) => wivi::cmd::test::run(a),
         Command::Train(a) => wivi::cmd::train::run(a),

@@ -8,6 +8,7 @@ mod bench_train_breakdown;
 pub mod camera;
 pub mod collect;
 pub mod dataset;
+pub mod export;
 pub mod import;
 pub mod radio;
 pub mod render;
