@@ -29,6 +29,23 @@ pub enum ImportCmd {
         #[arg(long, default_value_t = 1)]
         scans_per_query: usize,
     },
+    /// A ROS 2 recording (MCAP, as `ros2 bag record -s mcap` writes it) as a survey or query
+    /// dataset: photos, poses and WiFi scans from the topics and grouping rule of a topics
+    /// file (docs/ros2.md).
+    Mcap {
+        /// The MCAP file.
+        #[arg(long)]
+        bag: PathBuf,
+        /// The topics file: kind, topics, grouping rule (docs/ros2.md).
+        #[arg(long)]
+        topics: PathBuf,
+        /// For a query dataset: the survey dataset whose cells and APs it uses.
+        #[arg(long)]
+        survey: Option<PathBuf>,
+        /// Output dataset directory (new, or an empty directory).
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 /// The `--split` values.
@@ -62,6 +79,40 @@ pub fn run(cmd: ImportCmd) -> Result<()> {
             d.write(&out)
                 .with_context(|| format!("cannot write the dataset {}", out.display()))?;
             println!("{}: {}", out.display(), d.summary());
+            Ok(())
+        }
+        ImportCmd::Mcap {
+            bag,
+            topics,
+            survey,
+            out,
+        } => {
+            let s = crate::ros2::import::import(&bag, &topics, survey.as_deref(), &out)?;
+            let m = &s.manifest;
+            println!(
+                "{}: {:?} dataset: {} records, {} cells, K = {} APs, {} scans, {} photos{}",
+                out.display(),
+                m.kind,
+                s.records,
+                m.cells.len(),
+                m.k(),
+                s.scans,
+                s.photos,
+                m.image.map_or(" (WiFi only)".to_string(), |i| format!(
+                    " of {}×{}",
+                    i.width, i.height
+                ))
+            );
+            if s.exact {
+                println!("(the bag's wivi metadata restored the exported dataset exactly)");
+            }
+            if !s.new_bssids.is_empty() {
+                println!(
+                    "{} BSSIDs the survey does not have are kept as extra columns (wivi test ignores them): {}",
+                    s.new_bssids.len(),
+                    s.new_bssids.join(", ")
+                );
+            }
             Ok(())
         }
     }
