@@ -21,7 +21,12 @@ fn quick_run() -> &'static Path {
         let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap-quick-run");
         if !dir.join("report/metrics.json").exists() {
             let _ = fs::remove_dir_all(&dir);
-            succeed(wivi().args(["run", "--quick", "--out"]).arg(&dir));
+            succeed(
+                wivi()
+                    .current_dir(repo())
+                    .args(["run", "--quick", "--out"])
+                    .arg(&dir),
+            );
         }
         dir
     })
@@ -436,7 +441,12 @@ fn bad_bags_and_topics_files_are_refused_in_one_sentence_leaving_nothing() {
         &bag,
         &format!("{ROBOT_SURVEY}colour = \"red\"\n"),
         None,
-        &["topics.toml", "line 14", "unknown field `colour`"],
+        &[
+            "topics.toml",
+            "line 13",
+            "unknown field `colour`",
+            "radius_m",
+        ],
     );
     let (mixed, _) = robot_bag(tmp.path(), "mixed", &["--mixed-sizes"]);
     refused(

@@ -13,7 +13,7 @@
 
 use super::msg;
 use super::topics::{Kind, Rule, TopicsFile};
-use super::{s_of, Ros2Error};
+use super::{fmt_ns, s_of, Ros2Error};
 use mcap::records::Record as McapRecord;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fs;
@@ -303,8 +303,8 @@ fn first_pass(
                     Ros2Error::new(
                         bag,
                         format!(
-                            "topic {topic}: the message at {:.9} s {m}",
-                            s_of(header.log_time)
+                            "topic {topic}: the message at {} {m}",
+                            fmt_ns(header.log_time)
                         ),
                     )
                 };
@@ -504,8 +504,8 @@ fn plan(
             return Err(Ros2Error::new(
                 bag,
                 format!(
-                    "topic {wifi} has no scan in record {i} (from {:.3} s), and a record needs one",
-                    s_of(w.start)
+                    "topic {wifi} has no scan in record {i} (from {}), and a record needs one",
+                    fmt_ns(w.start)
                 ),
             ));
         }
@@ -515,9 +515,9 @@ fn plan(
                 return Err(Ros2Error::new(
                     bag,
                     format!(
-                        "topic {} has no photo in record {i} (from {:.3} s), and a record needs one",
+                        "topic {} has no photo in record {i} (from {}), and a record needs one",
                         t.topics.image.as_deref().unwrap_or(""),
-                        s_of(w.start)
+                        fmt_ns(w.start)
                     ),
                 ));
             }
@@ -534,8 +534,8 @@ fn plan(
                     return Err(Ros2Error::new(
                         bag,
                         format!(
-                            "topic {wifi}: the scan at {:.9} s gives {b} {v} dBm, outside [{MIN_RSSI_DBM}, {MAX_RSSI_DBM}] dBm",
-                            s_of(*ts)
+                            "topic {wifi}: the scan at {} gives {b} {v} dBm, outside [{MIN_RSSI_DBM}, {MAX_RSSI_DBM}] dBm",
+                            fmt_ns(*ts)
                         ),
                     ));
                 }
@@ -780,8 +780,8 @@ fn write(
                 Ros2Error::new(
                     bag,
                     format!(
-                        "topic {image_topic}: the photo at {:.9} s {m}",
-                        s_of(header.log_time)
+                        "topic {image_topic}: the photo at {} {m}",
+                        fmt_ns(header.log_time)
                     ),
                 )
             };

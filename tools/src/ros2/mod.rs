@@ -80,6 +80,11 @@ pub fn s_of(ns: u64) -> f64 {
     ns as f64 / 1e9
 }
 
+/// A ROS time for people: `1700000017.100000000 s`, exact to the nanosecond.
+pub fn fmt_ns(ns: u64) -> String {
+    format!("{}.{:09} s", ns / 1_000_000_000, ns % 1_000_000_000)
+}
+
 /// A ROS name from a wivi one: `day0-control` → `day0_control` (ROS names allow letters,
 /// digits and `_` only).
 pub fn ros_name(s: &str) -> String {
