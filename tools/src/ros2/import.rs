@@ -48,7 +48,10 @@ type Stamped = (u64, msg::PlanarPose);
 /// What the first pass found.
 struct Scan1 {
     poses: Vec<Stamped>,
-    scans: Vec<(u64, Vec<(String, i16)>)>,
+    /// Each scan: time and (BSSID, dBm), the BSSID an index into `bssids`.
+    scans: Vec<(u64, Vec<(u32, i16)>)>,
+    /// Every BSSID listed, lowercase, in order of first appearance.
+    bssids: Vec<String>,
     requests: Vec<u64>,
     photo_times: Vec<u64>,
     manifest: Option<Manifest>,
@@ -280,6 +283,7 @@ fn first_pass(
     let mut s = Scan1 {
         poses: Vec::new(),
         scans: Vec::new(),
+        bssids: Vec::new(),
         requests: Vec::new(),
         photo_times: Vec::new(),
         manifest: None,
@@ -288,6 +292,7 @@ fn first_pass(
         attachments: Vec::new(),
     };
     let mut topic_of: HashMap<u16, String> = HashMap::new();
+    let mut bssid_index: HashMap<String, u32> = HashMap::new();
     let wivi_prefix = t.topics.wifi.strip_suffix("/wifi/scan").map(String::from);
     each_record(bag, buf, |r| {
         match r {
@@ -325,7 +330,19 @@ fn first_pass(
                     }
                     Role::Wifi => {
                         let (h, heard) = msg::decode_wifi_scan(&data).map_err(bad)?;
-                        s.scans.push((h.stamp_ns, heard));
+                        let list = heard
+                            .into_iter()
+                            .map(|(b, v)| {
+                                let b = b.to_ascii_lowercase();
+                                let n = bssid_index.len() as u32;
+                                let id = *bssid_index.entry(b.clone()).or_insert(n);
+                                if id == n {
+                                    s.bssids.push(b);
+                                }
+                                (id, v)
+                            })
+                            .collect();
+                        s.scans.push((h.stamp_ns, list));
                     }
                     Role::Request => s.requests.push(header.log_time),
                     Role::Compressed | Role::Raw => {
@@ -526,7 +543,8 @@ fn plan(
             0..0
         };
         for (ts, list) in &s.scans[scans.clone()] {
-            for (b, v) in list {
+            for (id, v) in list {
+                let b = &s.bssids[*id as usize];
                 if *v == msg::WIFI_NOT_HEARD {
                     continue;
                 }
@@ -539,7 +557,7 @@ fn plan(
                         ),
                     ));
                 }
-                heard.insert(b.to_ascii_lowercase());
+                heard.insert(b.clone());
             }
         }
         let photo_t: Vec<u64> = s.photo_times[photos.clone()].to_vec();
@@ -588,16 +606,21 @@ fn plan(
         .enumerate()
         .map(|(i, a)| (a.as_str(), i))
         .collect();
+    let col: Vec<Option<usize>> = s
+        .bssids
+        .iter()
+        .map(|b| col.get(b.as_str()).copied())
+        .collect();
     let k = manifest.k();
     for (r, w) in records.iter_mut().zip(windows) {
         let scans = inside(|j| s.scans[j].0, s.scans.len(), w);
         let mut m = RssiMatrix::not_heard(scans.len(), k, manifest.not_heard);
         for (row, (_, list)) in s.scans[scans].iter().enumerate() {
-            for (b, v) in list {
+            for (id, v) in list {
                 if *v == msg::WIFI_NOT_HEARD {
                     continue;
                 }
-                if let Some(&c) = col.get(b.to_ascii_lowercase().as_str()) {
+                if let Some(c) = col[*id as usize] {
                     m.values[row * k + c] = *v;
                 }
             }
