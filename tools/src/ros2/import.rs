@@ -11,17 +11,16 @@
 //! seconds); when the records grouped from the messages match them, they are used, and the
 //! dataset comes back byte for byte.
 
+use super::grouping::{group, Stamped};
 use super::msg;
+use super::plan::{plan, Plan};
 use super::topics::{Kind, Rule, TopicsFile};
-use super::{fmt_ns, s_of, Ros2Error};
+use super::{fmt_ns, Ros2Error};
 use mcap::records::Record as McapRecord;
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, HashMap};
 use std::fs;
 use std::path::Path;
-use wivi_localizer::dataset::{
-    self, Cell, DatasetKind, DatasetWriter, Frame, ImageSpec, Manifest, Photos, Pose, Provenance,
-    Record, RecordEntry, RssiMatrix, DEFAULT_NOT_HEARD, MAX_RSSI_DBM, MIN_RSSI_DBM, SCHEMA_VERSION,
-};
+use wivi_localizer::dataset::{self, DatasetWriter, ImageSpec, Manifest, Photos, RecordEntry};
 
 /// What an import wrote.
 #[derive(Debug)]
@@ -42,30 +41,26 @@ pub struct ImportSummary {
 
 const MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
 
-/// A pose message: time and planar pose.
-type Stamped = (u64, msg::PlanarPose);
-
 /// What the first pass found.
-struct Scan1 {
-    poses: Vec<Stamped>,
+pub(super) struct Scan1 {
+    /// The robot's poses, by time.
+    pub poses: Vec<Stamped>,
     /// Each scan: time and (BSSID, dBm), the BSSID an index into `bssids`.
-    scans: Vec<(u64, Vec<(u32, i16)>)>,
+    pub scans: Vec<(u64, Vec<(u32, i16)>)>,
     /// Every BSSID listed, lowercase, in order of first appearance.
-    bssids: Vec<String>,
-    requests: Vec<u64>,
-    photo_times: Vec<u64>,
-    manifest: Option<Manifest>,
-    entries: Vec<RecordEntry>,
-    dir_name: Option<String>,
-    attachments: Vec<(String, Vec<u8>)>,
-}
-
-/// One record's time window `[start, end)` and its pose.
-#[derive(Debug, Clone, Copy)]
-struct Window {
-    start: u64,
-    end: u64,
-    pose: msg::PlanarPose,
+    pub bssids: Vec<String>,
+    /// The requests' times.
+    pub requests: Vec<u64>,
+    /// The photos' stamps, sorted.
+    pub photo_times: Vec<u64>,
+    /// The manifest of a wivi export's metadata for these topics.
+    pub manifest: Option<Manifest>,
+    /// The record entries of that metadata.
+    pub entries: Vec<RecordEntry>,
+    /// The exported dataset's folder name in the run.
+    pub dir_name: Option<String>,
+    /// The dataset folder's other files.
+    pub attachments: Vec<(String, Vec<u8>)>,
 }
 
 /// Imports `bag` into a new dataset at `out` by `topics` (file `topics_path`); a query
@@ -118,7 +113,7 @@ pub fn import(
     }
     let channels = channels(bag, buf, &t, topics_path)?;
     let first = first_pass(bag, buf, &t, &channels)?;
-    let windows = group(bag, &t, &first)?;
+    let windows = group(bag, &t, &first.poses, &first.requests)?;
     let plan = plan(bag, &t, &first, &windows, survey_manifest.as_ref())?;
     let tmp = out
         .parent()
@@ -410,318 +405,6 @@ fn first_pass(
     Ok(s)
 }
 
-/// The records' windows by the file's rule.
-fn group(bag: &Path, t: &TopicsFile, s: &Scan1) -> Result<Vec<Window>, Ros2Error> {
-    let mut out = Vec::new();
-    match t.group.rule {
-        Rule::Stop => {
-            let min_ns = (t.group.min_duration_s * 1e9) as u64;
-            let mut i = 0;
-            while i < s.poses.len() {
-                let (t0, p0) = s.poses[i];
-                let mut j = i + 1;
-                while j < s.poses.len()
-                    && (s.poses[j].1.x_m - p0.x_m).hypot(s.poses[j].1.y_m - p0.y_m)
-                        <= t.group.radius_m
-                {
-                    j += 1;
-                }
-                let last = s.poses[j - 1].0;
-                if last - t0 >= min_ns && (j > i + 1 || min_ns == 0) {
-                    out.push(Window {
-                        start: t0,
-                        end: s.poses.get(j).map_or(u64::MAX, |p| p.0),
-                        pose: p0,
-                    });
-                }
-                i = j;
-            }
-        }
-        Rule::Request => {
-            let topic = t.topics.request.as_deref().unwrap_or("");
-            if s.requests.is_empty() {
-                return Err(Ros2Error::new(bag, format!("topic {topic} has no request")));
-            }
-            let max_ns = t.group.max_duration_s.map(|d| (d * 1e9) as u64);
-            for (k, &r) in s.requests.iter().enumerate() {
-                let mut end = s.requests.get(k + 1).copied().unwrap_or(u64::MAX);
-                if let Some(m) = max_ns {
-                    end = end.min(r.saturating_add(m));
-                }
-                out.push(Window {
-                    start: r,
-                    end,
-                    pose: pose_at(&s.poses, r),
-                });
-            }
-        }
-    }
-    if out.is_empty() {
-        return Err(Ros2Error::new(
-            bag,
-            format!(
-                "topic {}: the robot never stops within {} m for {} s (topics.toml group.radius_m, group.min_duration_s), so there is no record",
-                t.topics.pose, t.group.radius_m, t.group.min_duration_s
-            ),
-        ));
-    }
-    Ok(out)
-}
-
-/// The pose at time `t`: the latest one not after it, else the first.
-fn pose_at(poses: &[Stamped], t: u64) -> msg::PlanarPose {
-    let k = poses.partition_point(|p| p.0 <= t);
-    poses[k.saturating_sub(1)].1
-}
-
-/// Indices `a..b` of the sorted times `ts` inside window `w`.
-fn inside(ts: impl Fn(usize) -> u64, n: usize, w: &Window) -> std::ops::Range<usize> {
-    let lo = partition(&ts, n, w.start);
-    let hi = partition(&ts, n, w.end);
-    lo..hi
-}
-
-fn partition(ts: &impl Fn(usize) -> u64, n: usize, t: u64) -> usize {
-    let (mut lo, mut hi) = (0, n);
-    while lo < hi {
-        let mid = (lo + hi) / 2;
-        if ts(mid) < t {
-            lo = mid + 1;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
-}
-
-/// Everything about the dataset but its photos' pixels.
-struct Plan {
-    manifest: Manifest,
-    records: Vec<Record>,
-    /// Photos of each record: indices into the sorted photo times.
-    photo_ranges: Vec<std::ops::Range<usize>>,
-    exact: bool,
-    new_bssids: Vec<String>,
-}
-
-fn plan(
-    bag: &Path,
-    t: &TopicsFile,
-    s: &Scan1,
-    windows: &[Window],
-    survey: Option<&Manifest>,
-) -> Result<Plan, Ros2Error> {
-    let mut records = Vec::new();
-    let mut photo_ranges = Vec::new();
-    let mut heard: BTreeSet<String> = BTreeSet::new();
-    let wifi = &t.topics.wifi;
-    for (i, w) in windows.iter().enumerate() {
-        let scans = inside(|k| s.scans[k].0, s.scans.len(), w);
-        if scans.is_empty() {
-            return Err(Ros2Error::new(
-                bag,
-                format!(
-                    "topic {wifi} has no scan in record {i} (from {}), and a record needs one",
-                    fmt_ns(w.start)
-                ),
-            ));
-        }
-        let photos = if t.topics.image.is_some() {
-            let r = inside(|k| s.photo_times[k], s.photo_times.len(), w);
-            if r.is_empty() {
-                return Err(Ros2Error::new(
-                    bag,
-                    format!(
-                        "topic {} has no photo in record {i} (from {}), and a record needs one",
-                        t.topics.image.as_deref().unwrap_or(""),
-                        fmt_ns(w.start)
-                    ),
-                ));
-            }
-            r
-        } else {
-            0..0
-        };
-        for (ts, list) in &s.scans[scans.clone()] {
-            for (id, v) in list {
-                let b = &s.bssids[*id as usize];
-                if *v == msg::WIFI_NOT_HEARD {
-                    continue;
-                }
-                if !(MIN_RSSI_DBM..=MAX_RSSI_DBM).contains(v) {
-                    return Err(Ros2Error::new(
-                        bag,
-                        format!(
-                            "topic {wifi}: the scan at {} gives {b} {v} dBm, outside [{MIN_RSSI_DBM}, {MAX_RSSI_DBM}] dBm",
-                            fmt_ns(*ts)
-                        ),
-                    ));
-                }
-                heard.insert(b.clone());
-            }
-        }
-        let photo_t: Vec<u64> = s.photo_times[photos.clone()].to_vec();
-        records.push(Record {
-            id: i,
-            cell: None,
-            pose: Pose {
-                x_m: w.pose.x_m,
-                y_m: w.pose.y_m,
-                yaw_rad: w.pose.yaw_rad,
-                t_s: s_of(w.start),
-            },
-            rssi: RssiMatrix::not_heard(0, 0, DEFAULT_NOT_HEARD),
-            scan_t_s: s.scans[scans.clone()].iter().map(|x| s_of(x.0)).collect(),
-            photos: None,
-            photo_yaw_rad: photo_t
-                .iter()
-                .map(|&pt| pose_at(&s.poses, pt).yaw_rad)
-                .collect(),
-            photo_t_s: photo_t.iter().map(|&pt| s_of(pt)).collect(),
-        });
-        photo_ranges.push(photos);
-    }
-    let exact = s.manifest.is_some() && matches_entries(&records, &s.entries);
-    let (manifest, new_bssids) = match (&s.manifest, exact) {
-        (Some(m), true) => (m.clone(), Vec::new()),
-        _ => new_manifest(bag, t, &records, &heard, survey),
-    };
-    if exact {
-        for (r, e) in records.iter_mut().zip(&s.entries) {
-            r.cell = e.cell;
-            r.pose = e.pose;
-            r.scan_t_s = e.scan_t_s.clone();
-            r.photo_yaw_rad = e.photo_yaw_rad.clone();
-            r.photo_t_s = e.photo_t_s.clone();
-        }
-    } else {
-        for r in &mut records {
-            r.cell = Some(nearest(&manifest.cells, r.pose.x_m, r.pose.y_m));
-        }
-    }
-    // Scans as matrices over the manifest's APs.
-    let col: HashMap<&str, usize> = manifest
-        .aps
-        .iter()
-        .enumerate()
-        .map(|(i, a)| (a.as_str(), i))
-        .collect();
-    let col: Vec<Option<usize>> = s
-        .bssids
-        .iter()
-        .map(|b| col.get(b.as_str()).copied())
-        .collect();
-    let k = manifest.k();
-    for (r, w) in records.iter_mut().zip(windows) {
-        let scans = inside(|j| s.scans[j].0, s.scans.len(), w);
-        let mut m = RssiMatrix::not_heard(scans.len(), k, manifest.not_heard);
-        for (row, (_, list)) in s.scans[scans].iter().enumerate() {
-            for (id, v) in list {
-                if *v == msg::WIFI_NOT_HEARD {
-                    continue;
-                }
-                if let Some(c) = col[*id as usize] {
-                    m.values[row * k + c] = *v;
-                }
-            }
-        }
-        r.rssi = m;
-    }
-    Ok(Plan {
-        manifest,
-        records,
-        photo_ranges,
-        exact,
-        new_bssids,
-    })
-}
-
-/// Whether records grouped from the messages are those the metadata lists, to the
-/// nanosecond a ROS stamp keeps.
-fn matches_entries(records: &[Record], entries: &[RecordEntry]) -> bool {
-    let close = |a: &[f64], b: &[f64]| {
-        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6)
-    };
-    records.len() == entries.len()
-        && records.iter().zip(entries).all(|(r, e)| {
-            close(&r.scan_t_s, &e.scan_t_s)
-                && close(&r.photo_t_s, &e.photo_t_s)
-                && (r.pose.t_s - e.pose.t_s).abs() < 1e-6
-                && (r.pose.x_m - e.pose.x_m).abs() < 1e-9
-                && (r.pose.y_m - e.pose.y_m).abs() < 1e-9
-        })
-}
-
-fn nearest(cells: &[Cell], x: f64, y: f64) -> usize {
-    let d = |c: &Cell| (c.x_m - x).hypot(c.y_m - y);
-    (0..cells.len())
-        .min_by(|&a, &b| d(&cells[a]).total_cmp(&d(&cells[b])))
-        .unwrap_or(0)
-}
-
-fn new_manifest(
-    bag: &Path,
-    t: &TopicsFile,
-    records: &[Record],
-    heard: &BTreeSet<String>,
-    survey: Option<&Manifest>,
-) -> (Manifest, Vec<String>) {
-    let stem = bag
-        .file_stem()
-        .map_or(String::new(), |s| s.to_string_lossy().into_owned());
-    let (kind, cells, aps, new) = match survey {
-        None => (
-            DatasetKind::Survey,
-            records
-                .iter()
-                .enumerate()
-                .map(|(i, r)| Cell {
-                    id: format!("P{i:03}"),
-                    x_m: r.pose.x_m,
-                    y_m: r.pose.y_m,
-                    area: None,
-                })
-                .collect(),
-            heard.iter().cloned().collect(),
-            Vec::new(),
-        ),
-        Some(s) => {
-            let known: BTreeSet<&str> = s.aps.iter().map(String::as_str).collect();
-            let new: Vec<String> = heard
-                .iter()
-                .filter(|b| !known.contains(b.as_str()))
-                .cloned()
-                .collect();
-            let mut aps = s.aps.clone();
-            aps.extend(new.iter().cloned());
-            (DatasetKind::Query, s.cells.clone(), aps, new)
-        }
-    };
-    let m = Manifest {
-        schema_version: SCHEMA_VERSION,
-        kind,
-        aps,
-        not_heard: DEFAULT_NOT_HEARD,
-        image: None,
-        cells,
-        frame: Frame {
-            name: t.frame.clone(),
-            units: "m".into(),
-            description: format!("the frame of the bag's poses on {}", t.topics.pose),
-        },
-        provenance: Provenance {
-            source: "ros2-bag".into(),
-            scenario: stem,
-            day: String::new(),
-            seed: None,
-            wivi_version: env!("CARGO_PKG_VERSION").into(),
-            notes: format!("wivi import mcap of {}", bag.display()),
-        },
-        records: records.len(),
-    };
-    (m, new)
-}
-
 /// The second pass: photos decoded, records written in order as their photos come in.
 fn write(
     bag: &Path,
@@ -808,7 +491,8 @@ fn write(
                     ),
                 )
             };
-            let (stamp, w, h, rgb) = decode_photo(&data, role == Some(Role::Raw)).map_err(bad)?;
+            let (stamp, w, h, rgb) =
+                msg::decode_photo(&data, role == Some(Role::Raw)).map_err(bad)?;
             match spec {
                 None => {
                     spec = Some(ImageSpec {
@@ -848,49 +532,6 @@ fn write(
         .expect("at least one record")
         .finish()
         .map_err(ds_err)
-}
-
-/// A photo message as (stamp, width, height, RGB8 pixels).
-fn decode_photo(data: &[u8], raw: bool) -> Result<(u64, u32, u32, Vec<u8>), String> {
-    if raw {
-        let im = msg::decode_image(data)?;
-        let (w, h) = (im.width as usize, im.height as usize);
-        let bpp = match im.encoding.as_str() {
-            "rgb8" | "bgr8" => 3,
-            "rgba8" | "bgra8" => 4,
-            "mono8" => 1,
-            e => {
-                return Err(format!(
-                    "has encoding \"{e}\"; wivi reads rgb8, bgr8, rgba8, bgra8 and mono8"
-                ))
-            }
-        };
-        let step = im.step as usize;
-        if step < w * bpp || im.data.len() < step * h {
-            return Err(format!(
-                "holds {} bytes, too few for {w}×{h} {} (step {step})",
-                im.data.len(),
-                im.encoding
-            ));
-        }
-        let mut rgb = Vec::with_capacity(w * h * 3);
-        for y in 0..h {
-            let row = &im.data[y * step..y * step + w * bpp];
-            for px in row.chunks_exact(bpp) {
-                match im.encoding.as_str() {
-                    "rgb8" | "rgba8" => rgb.extend_from_slice(&px[..3]),
-                    "bgr8" | "bgra8" => rgb.extend_from_slice(&[px[2], px[1], px[0]]),
-                    _ => rgb.extend_from_slice(&[px[0], px[0], px[0]]),
-                }
-            }
-        }
-        return Ok((im.header.stamp_ns, im.width, im.height, rgb));
-    }
-    let (h, format, bytes) = msg::decode_compressed_image(data)?;
-    let img = image::load_from_memory(bytes)
-        .map_err(|e| format!("cannot be decoded as \"{format}\" ({e})"))?
-        .to_rgb8();
-    Ok((h.stamp_ns, img.width(), img.height(), img.into_raw()))
 }
 
 /// The manifest of the dataset just written in `dir`.

@@ -8,8 +8,10 @@
 
 pub mod cdr;
 pub mod export;
+mod grouping;
 pub mod import;
 pub mod msg;
+mod plan;
 pub mod topics;
 
 use std::fmt;

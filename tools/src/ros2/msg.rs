@@ -421,6 +421,49 @@ pub fn encode_marker_array(h: &Header, markers: &[Marker]) -> Vec<u8> {
     w.finish()
 }
 
+/// A photo message as (stamp, width, height, RGB8 pixels).
+pub fn decode_photo(data: &[u8], raw: bool) -> Result<(u64, u32, u32, Vec<u8>), String> {
+    if raw {
+        let im = decode_image(data)?;
+        let (w, h) = (im.width as usize, im.height as usize);
+        let bpp = match im.encoding.as_str() {
+            "rgb8" | "bgr8" => 3,
+            "rgba8" | "bgra8" => 4,
+            "mono8" => 1,
+            e => {
+                return Err(format!(
+                    "has encoding \"{e}\"; wivi reads rgb8, bgr8, rgba8, bgra8 and mono8"
+                ))
+            }
+        };
+        let step = im.step as usize;
+        if step < w * bpp || im.data.len() < step * h {
+            return Err(format!(
+                "holds {} bytes, too few for {w}×{h} {} (step {step})",
+                im.data.len(),
+                im.encoding
+            ));
+        }
+        let mut rgb = Vec::with_capacity(w * h * 3);
+        for y in 0..h {
+            let row = &im.data[y * step..y * step + w * bpp];
+            for px in row.chunks_exact(bpp) {
+                match im.encoding.as_str() {
+                    "rgb8" | "rgba8" => rgb.extend_from_slice(&px[..3]),
+                    "bgr8" | "bgra8" => rgb.extend_from_slice(&[px[2], px[1], px[0]]),
+                    _ => rgb.extend_from_slice(&[px[0], px[0], px[0]]),
+                }
+            }
+        }
+        return Ok((im.header.stamp_ns, im.width, im.height, rgb));
+    }
+    let (h, format, bytes) = decode_compressed_image(data)?;
+    let img = image::load_from_memory(bytes)
+        .map_err(|e| format!("cannot be decoded as \"{format}\" ({e})"))?
+        .to_rgb8();
+    Ok((h.stamp_ns, img.width(), img.height(), img.into_raw()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
