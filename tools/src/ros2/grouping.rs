@@ -65,7 +65,7 @@ pub fn group(
                 out.push(Window {
                     start: r,
                     end,
-                    pose: pose_at(&poses, r),
+                    pose: pose_at(poses, r),
                 });
             }
         }

@@ -304,11 +304,7 @@ pub fn encode_image(h: &Header, width: u32, height: u32, encoding: &str, data: &
     w.u32(width);
     w.string(encoding);
     w.u8(0);
-    w.u32(if height > 0 {
-        data.len() as u32 / height
-    } else {
-        0
-    });
+    w.u32((data.len() as u32).checked_div(height).unwrap_or(0));
     w.bytes(data);
     w.finish()
 }
