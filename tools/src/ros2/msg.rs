@@ -522,4 +522,30 @@ mod tests {
             assert!((q.yaw_rad - yaw).abs() < 1e-12, "{yaw} → {}", q.yaw_rad);
         }
     }
+
+    #[test]
+    fn jpeg_and_bgr8_photos_decode_to_rgb() {
+        let h = Header {
+            stamp_ns: 5,
+            frame_id: "camera".into(),
+        };
+        // A grey 16 × 8 JPEG, as image_transport's compressed images mostly are.
+        let grey = vec![128u8; 16 * 8 * 3];
+        let mut jpeg = Vec::new();
+        image::codecs::jpeg::JpegEncoder::new(&mut jpeg)
+            .encode(&grey, 16, 8, image::ExtendedColorType::Rgb8)
+            .unwrap();
+        let m = encode_compressed_image(&h, "rgb8; jpeg compressed bgr8", &jpeg);
+        let (t, w, ht, rgb) = decode_photo(&m, false).unwrap();
+        assert_eq!((t, w, ht, rgb.len()), (5, 16, 8, 16 * 8 * 3));
+        assert!(rgb.iter().all(|&v| (v as i32 - 128).abs() <= 2));
+        // Raw bgr8 rows with padding: blue first, swapped to RGB.
+        let data = [1u8, 2, 3, 9, 4, 5, 6, 9];
+        let m = encode_image(&h, 1, 2, "bgr8", &data);
+        let (_, w, ht, rgb) = decode_photo(&m, true).unwrap();
+        assert_eq!((w, ht), (1, 2));
+        assert_eq!(rgb, [3, 2, 1, 6, 5, 4]);
+        let err = decode_photo(&encode_image(&h, 1, 1, "yuv422", &[0, 0]), true).unwrap_err();
+        assert!(err.contains("\"yuv422\""), "{err}");
+    }
 }
