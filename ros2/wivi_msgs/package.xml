@@ -6,6 +6,7 @@
   <description>Messages of wivi: wivi_msgs/msg/WifiScan, one WiFi scan (BSSIDs and RSSI in dBm).</description>
   <maintainer email="wivi@example.invalid">wivi</maintainer>
   <license>MIT</license>
+  <license>Apache-2.0</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
