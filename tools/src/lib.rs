@@ -8,6 +8,7 @@ pub mod explain;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod ros2;
 pub mod sweep;
 pub mod threads;
 

@@ -9,6 +9,7 @@ pub mod camera;
 pub mod collect;
 pub mod dataset;
 pub mod explain;
+pub mod export;
 pub mod import;
 pub mod radio;
 pub mod render;
