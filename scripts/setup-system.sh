@@ -7,11 +7,12 @@
 #   python3-numpy, python3-pil: for /usr/bin/python3 to run the dataset reader example of
 #   localizer/DATASET.md (a test runs it);
 #   slurm-wlm, munge: a one-node Slurm for the sharded sweep's test (deploy/slurm/README.md;
-#   only the packages: the test starts its own daemons and stops them).
+#   only the packages: the test starts its own daemons and stops them);
+#   chromium: a headless browser for the test of report.html (tools/tests/report_html.rs).
 # Installs nothing that is already there.
 set -euo pipefail
 need=()
-for pkg in libvulkan1 mesa-vulkan-drivers libegl1 libegl-mesa0 libgl1-mesa-dri python3-numpy python3-pil slurm-wlm munge; do
+for pkg in libvulkan1 mesa-vulkan-drivers libegl1 libegl-mesa0 libgl1-mesa-dri python3-numpy python3-pil slurm-wlm munge chromium; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then

@@ -1,9 +1,11 @@
 //! The report of a run (`OUT/report/`): `metrics.json` and `estimates.json` of the main test
-//! day (the schema: `docs/metrics.md`), `report.md`, and the paper's figures made from wivi's
-//! data (PNG). Every file is a pure function of the run's datasets and model: the same run
-//! gives the same bytes.
+//! day (the schema: `docs/metrics.md`), `report.md`, the paper's figures made from wivi's
+//! data (PNG), and `report.html` (all of it in one page, with each test point's detail).
+//! Every file is a pure function of the run's datasets and model: the same run gives the same
+//! bytes.
 
 pub mod charts;
+pub mod html;
 mod markdown;
 pub mod trajectory;
 pub mod views;
@@ -203,5 +205,6 @@ pub fn write(
     }
     let text = markdown::report_md(exp, trained, results, main);
     wivi_localizer::io::write_atomic(&dir.join("report.md"), text.as_bytes())
-        .with_context(|| format!("cannot write {}", dir.join("report.md").display()))
+        .with_context(|| format!("cannot write {}", dir.join("report.md").display()))?;
+    html::write(exp, trained, results, main, dir)
 }

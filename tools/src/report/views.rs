@@ -54,7 +54,7 @@ fn angle_between(a: f64, b: f64) -> f64 {
 }
 
 /// For each photo of `query`, the photo of `survey_record` nearest in heading.
-fn nearest_headings(query: &Record, survey_record: &Record) -> Vec<usize> {
+pub(crate) fn nearest_headings(query: &Record, survey_record: &Record) -> Vec<usize> {
     query
         .photo_yaw_rad
         .iter()
