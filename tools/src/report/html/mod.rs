@@ -49,10 +49,10 @@ pub fn write(
         let Ok(bytes) = std::fs::read(&path) else {
             continue;
         };
-        let _ = write!(
+        let _ = writeln!(
             figures,
             "<figure><img loading=\"lazy\" alt=\"{c}\" src=\"{}\"><figcaption>{c} \
-             (<code>{file}</code>)</figcaption></figure>\n",
+             (<code>{file}</code>)</figcaption></figure>",
             photos::data_uri(&bytes),
             c = floor::escape(caption),
         );
