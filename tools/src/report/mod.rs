@@ -1,11 +1,12 @@
 //! The report of a run (`OUT/report/`): `metrics.json` and `estimates.json` of the main test
 //! day (the schema: `docs/metrics.md`), `report.md`, the paper's figures made from wivi's
-//! data (PNG), and `report.html` (all of it in one page, with each test point's detail).
-//! Every file is a pure function of the run's datasets and model: the same run gives the same
-//! bytes.
+//! data (PNG), likelihood maps of a few test points of every test day ([`maps`]), and
+//! `report.html` (all of it in one page, with each test point's detail). Every file is a pure
+//! function of the run's datasets and model: the same run gives the same bytes.
 
 pub mod charts;
 pub mod html;
+pub mod maps;
 mod markdown;
 pub mod trajectory;
 pub mod views;
@@ -203,7 +204,8 @@ pub fn write(
             (&r.day, &scenario.survey_day().name),
         )?;
     }
-    let text = markdown::report_md(exp, trained, results, main);
+    let mut text = markdown::report_md(exp, trained, results, main);
+    text.push_str(&maps::write_maps(exp, results, dir)?);
     wivi_localizer::io::write_atomic(&dir.join("report.md"), text.as_bytes())
         .with_context(|| format!("cannot write {}", dir.join("report.md").display()))?;
     html::write(exp, trained, results, main, dir)
