@@ -4,8 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// Files every report holds besides the figures: the metrics, the estimates, the text.
-pub const REPORT_FILES: [&str; 3] = ["metrics.json", "estimates.json", "report.md"];
+/// Files every report holds besides the figures: the metrics, the estimates, the text, the
+/// page.
+pub const REPORT_FILES: [&str; 4] = ["metrics.json", "estimates.json", "report.md", "report.html"];
 
 /// What one `wivi` invocation did.
 #[derive(Debug)]

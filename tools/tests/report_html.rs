@@ -23,6 +23,22 @@ const WAIT: Duration = Duration::from_secs(60);
 /// The browser window, in CSS pixels.
 const VIEWPORT: (u32, u32) = (1400, 1000);
 
+/// Fails the test, in one sentence, when there is no `chromium` to run.
+fn require_chromium() {
+    if Command::new("chromium")
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_err()
+    {
+        panic!(
+            "chromium is not installed: this test needs Debian's chromium package, which \
+             scripts/setup-system.sh installs"
+        );
+    }
+}
+
 /// A headless Chromium on a fresh profile, killed when dropped (test passed or failed).
 struct Browser {
     child: Child,
@@ -46,18 +62,7 @@ impl Browser {
     /// Starts Chromium with the flags that keep it off the (closed) network, and attaches to
     /// its page.
     fn launch() -> Browser {
-        if Command::new("chromium")
-            .arg("--version")
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .status()
-            .is_err()
-        {
-            panic!(
-                "chromium is not installed: this test needs Debian's chromium package, which \
-                 scripts/setup-system.sh installs"
-            );
-        }
+        require_chromium();
         let profile = tempfile::tempdir().unwrap();
         let (browser_reads, to_browser) = std::io::pipe().unwrap();
         let (from_browser, browser_writes) = std::io::pipe().unwrap();
@@ -358,68 +363,10 @@ fn quick_run() -> PathBuf {
 /// The main test day of the quick run.
 const DAY: &str = "day90";
 
-/// Writes, for each test day of `run` that has none, a `likelihoods.json` in its schema
-/// (docs/metrics.md): over the model's cells, per query, vectors falling off with the
-/// distance to the truth at a different rate each; then reruns the report. Whether any was
-/// written.
-fn write_likelihoods_where_missing(run: &Path) -> bool {
-    let model: Value =
-        serde_json::from_slice(&std::fs::read(run.join("model/model.json")).unwrap()).unwrap();
-    let cells = model["cells"].as_array().unwrap();
-    let mut wrote = false;
-    for day in std::fs::read_dir(run.join("results")).unwrap() {
-        let dir = day.unwrap().path();
-        if dir.join("likelihoods.json").exists() {
-            continue;
-        }
-        let est: Value =
-            serde_json::from_slice(&std::fs::read(dir.join("estimates.json")).unwrap()).unwrap();
-        let t = &est["truth"];
-        let names = ["p_w", "p_v", "p_wv", "p_wvm", "final"];
-        let queries: Vec<Value> = (0..est["n_test"].as_u64().unwrap() as usize)
-            .map(|i| {
-                let (x, y) = (t["x_m"][i].as_f64().unwrap(), t["y_m"][i].as_f64().unwrap());
-                let mut q = json!({"record": t["record_id"][i]});
-                for (j, name) in names.iter().enumerate() {
-                    let sigma = 1.0 + 2.0 * j as f64;
-                    let w: Vec<f64> = cells
-                        .iter()
-                        .map(|c| {
-                            let d2 = (c["x_m"].as_f64().unwrap() - x).powi(2)
-                                + (c["y_m"].as_f64().unwrap() - y).powi(2);
-                            (-d2 / (2.0 * sigma * sigma)).exp() + 1e-9
-                        })
-                        .collect();
-                    let sum: f64 = w.iter().sum();
-                    q[*name] = json!(w.iter().map(|v| (v / sum) as f32).collect::<Vec<f32>>());
-                }
-                q
-            })
-            .collect();
-        let file = json!({
-            "schema": 1,
-            "cells": cells.iter().map(|c| json!({"x_m": c["x_m"], "y_m": c["y_m"], "area": null})).collect::<Vec<_>>(),
-            "vectors": names,
-            "queries": queries,
-        });
-        std::fs::write(dir.join("likelihoods.json"), file.to_string()).unwrap();
-        wrote = true;
-    }
-    if wrote {
-        succeed(
-            wivi()
-                .current_dir(repo())
-                .args(["run", "--quick", "--quiet", "--out"])
-                .arg(run),
-        );
-    }
-    wrote
-}
-
 #[test]
 fn the_report_page_opens_offline_sorts_and_shows_a_clicked_points_photos_and_likelihood_maps() {
+    require_chromium();
     let run = quick_run();
-    write_likelihoods_where_missing(&run);
     let page = run.join("report/report.html");
     let bytes = std::fs::read(&page).unwrap();
     let text = String::from_utf8(bytes).unwrap();

@@ -1,15 +1,16 @@
 //! What the HTML report's script draws, as one JSON value: per test day the floor's extent,
 //! the model's cells, every method's figures, estimates and errors, each test point with its
-//! photos and its survey cell's, and its likelihood vectors; the photos once, as `data:` URIs.
+//! photos and its survey cell's, and its likelihood vectors (those of `likelihoods.json`); the
+//! photos once, as `data:` URIs.
 //! Positions are rounded to the millimetre, errors and figures to 0.1 mm or 0.01 %: the page
 //! shows two decimals, and the file stays small.
 
-use super::likelihoods::Likelihoods;
 use super::photos::PhotoStore;
 use crate::experiment::{DayResult, Experiment, Trained};
 use anyhow::Result;
 use serde::Serialize;
 use wivi_localizer::dataset::Record;
+use wivi_localizer::evaluation::LikelihoodsFile;
 use wivi_localizer::Dataset;
 
 /// The figures of the methods table, in report.md's order: (header, is a share).
@@ -60,7 +61,7 @@ pub struct DayData {
     pub methods: Vec<MethodData>,
     /// Every test point, in query order.
     pub points: Vec<PointData>,
-    /// The likelihood vectors; `None` without `likelihoods.json`.
+    /// The likelihood vectors (`likelihoods.json`'s); `None` without a model.
     pub likelihoods: Option<LikelihoodData>,
 }
 
@@ -140,7 +141,7 @@ fn point(
     r: &DayResult,
     i: usize,
     survey: &Dataset,
-    lk: Option<&Likelihoods>,
+    lk: Option<&LikelihoodsFile>,
     photos: &mut PhotoStore,
 ) -> Result<PointData> {
     let e = &r.outcome.evaluation;
@@ -182,7 +183,7 @@ fn day(
     exp: &Experiment,
     trained: &Trained,
     r: &DayResult,
-    lk: Option<&Likelihoods>,
+    lk: Option<&LikelihoodsFile>,
     photos: &mut PhotoStore,
 ) -> Result<DayData> {
     let scenario = &exp.scenario;
@@ -228,32 +229,31 @@ fn day(
         likelihoods: lk.map(|l| LikelihoodData {
             cells: l.cells.iter().map(|c| at(c.x_m, c.y_m)).collect(),
             vectors: l.vectors.clone(),
-            queries: l.queries.iter().map(|q| q.values.clone()).collect(),
+            queries: l
+                .queries
+                .iter()
+                .map(|q| {
+                    l.vectors
+                        .iter()
+                        .map(|n| q.vector(n).map(<[f32]>::to_vec))
+                        .collect()
+                })
+                .collect(),
         }),
     })
 }
 
-/// The page's data: every day of `results`, with `likelihoods[d]` for day `d`.
+/// The page's data: every day of `results`, with its likelihood vectors when it has some.
 pub fn page_data(
     exp: &Experiment,
     trained: &Trained,
     results: &[DayResult],
     main: usize,
-    likelihoods: &[Option<Likelihoods>],
 ) -> Result<PageData> {
     let mut photos = PhotoStore::default();
     let days = results
         .iter()
-        .enumerate()
-        .map(|(d, r)| {
-            day(
-                exp,
-                trained,
-                r,
-                likelihoods.get(d).and_then(Option::as_ref),
-                &mut photos,
-            )
-        })
+        .map(|r| day(exp, trained, r, r.outcome.likelihoods.as_ref(), &mut photos))
         .collect::<Result<Vec<_>>>()?;
     Ok(PageData {
         scenario: exp.scenario.file.name.clone(),

@@ -9,7 +9,6 @@
 
 mod data;
 mod floor;
-pub mod likelihoods;
 mod photos;
 
 use crate::experiment::{DayResult, Experiment, Trained};
@@ -24,8 +23,9 @@ const SCRIPT: &str = include_str!("page.js");
 /// The file name, in the report directory.
 pub const FILE: &str = "report.html";
 
-/// Writes `dir/report.html` for `results` (the main day `results[main]`), reading each day's
-/// `likelihoods.json` from the run's results and the figures already written in `dir`.
+/// Writes `dir/report.html` for `results` (the main day `results[main]`), with each day's
+/// likelihood vectors (those its `likelihoods.json` holds) and the figures already written in
+/// `dir`.
 pub fn write(
     exp: &Experiment,
     trained: &Trained,
@@ -33,11 +33,7 @@ pub fn write(
     main: usize,
     dir: &Path,
 ) -> Result<()> {
-    let lk = results
-        .iter()
-        .map(|r| likelihoods::read(&exp.layout.results(&r.day).join("likelihoods.json")))
-        .collect::<Result<Vec<_>>>()?;
-    let data = data::page_data(exp, trained, results, main, &lk)?;
+    let data = data::page_data(exp, trained, results, main)?;
     let mut floors = String::new();
     for (d, r) in results.iter().enumerate() {
         let scene = exp.scenario.day_scene(exp.scenario.day(&r.day)?)?;
