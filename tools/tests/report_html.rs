@@ -602,6 +602,30 @@ fn a_finished_runs_page_is_under_20_mb_and_shows_in_under_2_s() {
         size as f64 / 1e6
     );
     assert_eq!(open, true, "the click did not open the detail view");
+    // Every test day's button shows that day's table and points.
+    b.eval("document.getElementById('detail-close').click()");
+    let days = b.eval("document.querySelectorAll('#days button').length");
+    for day in 0..days.as_u64().unwrap() {
+        let at = b.centre(&format!("#days button[data-day=\"{day}\"]"));
+        b.click(at);
+        let shown = b.eval(
+            "[document.querySelector('#days button[aria-pressed=\"true\"]').textContent, \
+             document.getElementById('table-title').textContent, \
+             document.querySelectorAll('#map .pt').length]",
+        );
+        let name = shown[0]
+            .as_str()
+            .unwrap()
+            .split('”')
+            .next()
+            .unwrap()
+            .replace("day “", "");
+        let title = shown[1].as_str().unwrap();
+        assert!(
+            title.contains(&format!("day “{name}” ({} test points)", shown[2])),
+            "{shown}"
+        );
+    }
     let problems = b.problems(&url);
     assert!(problems.is_empty(), "{problems:#?}");
     assert!(size < 20_000_000, "{size} bytes");

@@ -44,7 +44,10 @@
     return share ? Math.round(100 * v) + '%' : v.toFixed(2);
   }
 
-  function xy(p) { return '(' + p[0].toFixed(2) + ', ' + p[1].toFixed(2) + ') m'; }
+  // A position the data may leave null (a method without an estimate there).
+  function ok(p) { return !!p && p[0] !== null && p[1] !== null && isFinite(p[0]) && isFinite(p[1]); }
+
+  function xy(p) { return ok(p) ? '(' + p[0].toFixed(2) + ', ' + p[1].toFixed(2) + ') m' : '–'; }
 
   function day() { return D.days[state.day]; }
 
@@ -155,13 +158,14 @@
     d.cells.forEach(function (c) { s('circle', { cx: c[0], cy: -c[1], r: 0.12 }, cells); });
     const truth = d.points.map(function (p) { return p.truth; });
     const seg = s('g', { stroke: '#707070', 'stroke-width': 0.05 }, svg);
+    const known = m.estimates.filter(ok);
     truth.forEach(function (t, i) {
       const e = m.estimates[i];
-      s('line', { x1: t[0], y1: -t[1], x2: e[0], y2: -e[1] }, seg);
+      if (ok(e)) s('line', { x1: t[0], y1: -t[1], x2: e[0], y2: -e[1] }, seg);
     });
-    s('polyline', { points: pts(m.estimates), fill: 'none', stroke: m.color, 'stroke-opacity': 0.7, 'stroke-width': 0.1 }, svg);
+    s('polyline', { points: pts(known), fill: 'none', stroke: m.color, 'stroke-opacity': 0.7, 'stroke-width': 0.1 }, svg);
     const est = s('g', { fill: m.color }, svg);
-    m.estimates.forEach(function (e) { s('circle', { cx: e[0], cy: -e[1], r: 0.25 }, est); });
+    known.forEach(function (e) { s('circle', { cx: e[0], cy: -e[1], r: 0.25 }, est); });
     s('polyline', { points: pts(truth), fill: 'none', stroke: '#000', 'stroke-width': 0.1 }, svg);
     truth.forEach(function (t, i) {
       const g = s('g', { class: 'pt', 'data-point': i, tabindex: 0, role: 'button' }, svg);
@@ -281,7 +285,7 @@
       }, svg);
       main.forEach(function (m) {
         const e = m.estimates[state.point];
-        s('circle', { cx: e[0], cy: -e[1], r: 0.3, fill: m.color, stroke: '#fff', 'stroke-width': 0.08 }, svg);
+        if (ok(e)) s('circle', { cx: e[0], cy: -e[1], r: 0.3, fill: m.color, stroke: '#fff', 'stroke-width': 0.08 }, svg);
       });
       s('circle', { cx: p.truth[0], cy: -p.truth[1], r: 0.55, fill: 'none', stroke: '#fff', 'stroke-width': 0.22 }, svg);
       s('circle', { cx: p.truth[0], cy: -p.truth[1], r: 0.55, fill: 'none', stroke: '#000', 'stroke-width': 0.12 }, svg);
