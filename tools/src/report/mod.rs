@@ -1,10 +1,11 @@
 //! The report of a run (`OUT/report/`): `metrics.json` and `estimates.json` of the main test
-//! day (the schema: `docs/metrics.md`), `report.md`, and the paper's figures made from wivi's
-//! data (PNG), and likelihood maps of a few test points of every test day ([`maps`]). Every
-//! file is a pure function of the run's datasets and model: the same run
-//! gives the same bytes.
+//! day (the schema: `docs/metrics.md`), `report.md`, the paper's figures made from wivi's
+//! data (PNG), likelihood maps of a few test points of every test day ([`maps`]), and
+//! `report.html` (all of it in one page, with each test point's detail). Every file is a pure
+//! function of the run's datasets and model: the same run gives the same bytes.
 
 pub mod charts;
+pub mod html;
 pub mod maps;
 mod markdown;
 pub mod trajectory;
@@ -206,5 +207,6 @@ pub fn write(
     let mut text = markdown::report_md(exp, trained, results, main);
     text.push_str(&maps::write_maps(exp, results, dir)?);
     wivi_localizer::io::write_atomic(&dir.join("report.md"), text.as_bytes())
-        .with_context(|| format!("cannot write {}", dir.join("report.md").display()))
+        .with_context(|| format!("cannot write {}", dir.join("report.md").display()))?;
+    html::write(exp, trained, results, main, dir)
 }
