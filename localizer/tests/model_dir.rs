@@ -115,20 +115,27 @@ fn a_saved_model_loads_and_predicts_the_same_probabilities() {
     }
 }
 
+/// A model saved into `dir`, and the same model read back from a `model.json` without the
+/// line `line` gives for it (as a wivi from before that setting wrote it).
+fn saved_and_read_without(dir: &Path, line: impl Fn(&Model) -> String) -> (Model, Model) {
+    let model = saved(dir);
+    let path = dir.join("model.json");
+    let json = fs::read_to_string(&path).unwrap();
+    let line = line(&model);
+    assert!(json.contains(&line), "{line} not in {json}");
+    fs::write(&path, json.replace(&line, "")).unwrap();
+    (model, Model::load(dir).unwrap())
+}
+
 #[test]
 fn a_model_from_before_the_label_spread_setting_reads_as_one_hot_training() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("model");
-    let mut model = saved(&dir);
-    let path = dir.join("model.json");
-    let json = fs::read_to_string(&path).unwrap();
-    let line = format!(
-        "\"label_spread_m\": {:?},",
-        model.config.training.label_spread_m
-    );
-    assert!(json.contains(&line), "{json}");
-    fs::write(&path, json.replace(&line, "")).unwrap();
-    let old = Model::load(&dir).unwrap();
+    let (mut model, old) = saved_and_read_without(&tmp.path().join("model"), |m| {
+        format!(
+            "\"label_spread_m\": {:?},",
+            m.config.training.label_spread_m
+        )
+    });
     assert_eq!(old.config.training.label_spread_m, 0.0);
     model.config.training.label_spread_m = 0.0;
     assert_eq!(old.config, model.config);
@@ -137,17 +144,12 @@ fn a_model_from_before_the_label_spread_setting_reads_as_one_hot_training() {
 #[test]
 fn a_model_from_before_the_learning_rate_schedule_reads_as_a_constant_rate() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("model");
-    let mut model = saved(&dir);
-    let path = dir.join("model.json");
-    let json = fs::read_to_string(&path).unwrap();
-    let line = format!(
-        "\"lr_schedule\": \"{}\",",
-        model.config.training.lr_schedule.name()
-    );
-    assert!(json.contains(&line), "{json}");
-    fs::write(&path, json.replace(&line, "")).unwrap();
-    let old = Model::load(&dir).unwrap();
+    let (mut model, old) = saved_and_read_without(&tmp.path().join("model"), |m| {
+        format!(
+            "\"lr_schedule\": \"{}\",",
+            m.config.training.lr_schedule.name()
+        )
+    });
     assert_eq!(old.config.training.lr_schedule, LrSchedule::Constant);
     model.config.training.lr_schedule = LrSchedule::Constant;
     assert_eq!(old.config, model.config);
@@ -156,15 +158,10 @@ fn a_model_from_before_the_learning_rate_schedule_reads_as_a_constant_rate() {
 #[test]
 fn a_model_from_before_the_photo_order_setting_orders_photos_from_east() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("model");
-    let mut model = saved(&dir);
-    assert_eq!(model.config.training.photo_order_from_deg, -45.0);
-    let path = dir.join("model.json");
-    let json = fs::read_to_string(&path).unwrap();
-    let line = "\"photo_order_from_deg\": -45.0,";
-    assert!(json.contains(line), "{json}");
-    fs::write(&path, json.replace(line, "")).unwrap();
-    let old = Model::load(&dir).unwrap();
+    let (mut model, old) = saved_and_read_without(&tmp.path().join("model"), |m| {
+        assert_eq!(m.config.training.photo_order_from_deg, -45.0);
+        "\"photo_order_from_deg\": -45.0,".to_string()
+    });
     assert_eq!(old.config.training.photo_order_from_deg, 0.0);
     model.config.training.photo_order_from_deg = 0.0;
     let q = common::dataset(&query());
