@@ -50,6 +50,74 @@ const TITLE_PX: u32 = 34;
 /// that openings show.
 const TOP_VIEW_BELOW_M: f32 = 1.0;
 
+/// What the view from above draws of one wall piece (the PNG plans and the HTML report's
+/// SVG alike), in metres.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WallMark {
+    /// A wall's footprint, filled.
+    Wall(Vec<[f32; 2]>),
+    /// A pane of glass, as a line between its ends.
+    Glazing([f32; 2], [f32; 2]),
+    /// A door leaf as a line from its hinge, and when the door is open the arc its far end
+    /// swept from the closed position (the leaf turned −90° about the hinge).
+    Door {
+        /// Hinge end and far end.
+        leaf: ([f32; 2], [f32; 2]),
+        /// The swing arc, for an open door.
+        swing: Option<Vec<[f32; 2]>>,
+    },
+}
+
+/// The marks of the wall pieces of `world` that reach below [`TOP_VIEW_BELOW_M`] (so that
+/// door openings show), each with its material.
+pub fn wall_marks(world: &World) -> impl Iterator<Item = (usize, WallMark)> + '_ {
+    world.solids().iter().filter_map(|s| {
+        let Element::Block(part) = s.element else {
+            return None;
+        };
+        let SolidShape::Box {
+            centre_m,
+            half_m,
+            cos_yaw,
+            sin_yaw,
+        } = s.shape
+        else {
+            return None;
+        };
+        if centre_m[2] - half_m[2] > TOP_VIEW_BELOW_M {
+            return None;
+        }
+        let along = |t: f32| {
+            [
+                centre_m[0] + cos_yaw * half_m[0] * t,
+                centre_m[1] + sin_yaw * half_m[0] * t,
+            ]
+        };
+        let mark = match part {
+            Part::Wall { .. } => WallMark::Wall(s.shape.footprint()),
+            Part::Glazing { .. } => WallMark::Glazing(along(-1.0), along(1.0)),
+            Part::DoorLeaf { open, .. } => {
+                let a = along(-1.0);
+                let swing = open.then(|| {
+                    let r = 2.0 * half_m[0];
+                    let lean = sin_yaw.atan2(cos_yaw);
+                    (0..=16)
+                        .map(|i| {
+                            let th = lean - std::f32::consts::FRAC_PI_2 * (1.0 - i as f32 / 16.0);
+                            [a[0] + r * th.cos(), a[1] + r * th.sin()]
+                        })
+                        .collect()
+                });
+                WallMark::Door {
+                    leaf: (a, along(1.0)),
+                    swing,
+                }
+            }
+        };
+        Some((s.material, mark))
+    })
+}
+
 /// A scene and its world, ready to draw.
 pub struct FloorPlan<'s> {
     /// The scene.
@@ -202,65 +270,38 @@ impl<'s> FloorPlan<'s> {
     /// line, door leaves as thick lines: in the opening when closed, beside it with the swing
     /// arc when open.
     pub fn draw_walls(&self, chart: &mut FloorChart) -> Result<()> {
-        for s in self.world.solids() {
-            let Element::Block(part) = s.element else {
-                continue;
-            };
-            let SolidShape::Box {
-                centre_m,
-                half_m,
-                cos_yaw,
-                sin_yaw,
-            } = s.shape
-            else {
-                continue;
-            };
-            if centre_m[2] - half_m[2] > TOP_VIEW_BELOW_M {
-                continue;
-            }
-            let color = self.material_color(s.material);
-            let along = |t: f32| {
-                (
-                    centre_m[0] + cos_yaw * half_m[0] * t,
-                    centre_m[1] + sin_yaw * half_m[0] * t,
-                )
-            };
-            match part {
-                Part::Wall { .. } => {
-                    let pts: Vec<(f32, f32)> =
-                        s.shape.footprint().iter().map(|p| (p[0], p[1])).collect();
+        let tuple = |p: [f32; 2]| (p[0], p[1]);
+        for (material, mark) in wall_marks(self.world) {
+            let color = self.material_color(material);
+            match mark {
+                WallMark::Wall(footprint) => {
+                    let pts: Vec<(f32, f32)> = footprint.into_iter().map(tuple).collect();
                     chart
                         .draw_series([Polygon::new(pts, color.filled())])
                         .map_err(plot_error)?;
                 }
-                Part::Glazing { .. } => {
+                WallMark::Glazing(a, b) => {
                     chart
                         .draw_series([PathElement::new(
-                            vec![along(-1.0), along(1.0)],
+                            vec![tuple(a), tuple(b)],
                             color.stroke_width(4),
                         )])
                         .map_err(plot_error)?;
                 }
-                Part::DoorLeaf { open, .. } => {
-                    let (a, b) = (along(-1.0), along(1.0));
+                WallMark::Door {
+                    leaf: (a, b),
+                    swing,
+                } => {
                     chart
-                        .draw_series([PathElement::new(vec![a, b], color.stroke_width(3))])
+                        .draw_series([PathElement::new(
+                            vec![tuple(a), tuple(b)],
+                            color.stroke_width(3),
+                        )])
                         .map_err(plot_error)?;
-                    if open {
-                        // The leaf swings from its closed position (the leaf turned −90°
-                        // about the hinge) to where it stands.
-                        let r = 2.0 * half_m[0];
-                        let lean = sin_yaw.atan2(cos_yaw);
-                        let arc: Vec<(f32, f32)> = (0..=16)
-                            .map(|i| {
-                                let th =
-                                    lean - std::f32::consts::FRAC_PI_2 * (1.0 - i as f32 / 16.0);
-                                (a.0 + r * th.cos(), a.1 + r * th.sin())
-                            })
-                            .collect();
+                    if let Some(arc) = swing {
                         chart
                             .draw_series([PathElement::new(
-                                arc,
+                                arc.into_iter().map(tuple).collect::<Vec<_>>(),
                                 RGBColor(0x88, 0x88, 0x88).stroke_width(1),
                             )])
                             .map_err(plot_error)?;

@@ -44,31 +44,27 @@ impl fmt::Display for Ros2Error {
 
 impl std::error::Error for Ros2Error {}
 
+impl Ros2Error {
+    /// The error of a file, with the field at fault (if any) before the message.
+    fn located(path: std::path::PathBuf, field: &str, message: String) -> Self {
+        let message = if field.is_empty() {
+            message
+        } else {
+            format!("{field}: {message}")
+        };
+        Ros2Error { path, message }
+    }
+}
+
 impl From<wivi_localizer::dataset::DatasetError> for Ros2Error {
     fn from(e: wivi_localizer::dataset::DatasetError) -> Self {
-        let message = if e.field.is_empty() {
-            e.message
-        } else {
-            format!("{}: {}", e.field, e.message)
-        };
-        Ros2Error {
-            path: e.file,
-            message,
-        }
+        Ros2Error::located(e.file, &e.field, e.message)
     }
 }
 
 impl From<wivi_sim::scene::SceneError> for Ros2Error {
     fn from(e: wivi_sim::scene::SceneError) -> Self {
-        let message = if e.field.is_empty() {
-            e.message
-        } else {
-            format!("{}: {}", e.field, e.message)
-        };
-        Ros2Error {
-            path: e.file,
-            message,
-        }
+        Ros2Error::located(e.file, &e.field, e.message)
     }
 }
 

@@ -3,17 +3,13 @@
 //! [`crate::plot::floor`] draws them in the PNG figures. Coordinates are metres with y
 //! negated (SVG's y points down, the scene's up), to two decimals.
 
+use crate::plot::floor::{wall_marks, WallMark};
 use crate::plot::palette::{darken, hex, lighten, room_fill};
 use crate::plot::{FloorPlan, FloorStyle};
 use plotters::style::RGBColor;
 use std::fmt::Write;
-use wivi_sim::scene::layout::Part;
-use wivi_sim::world::{Element, SolidShape};
+use wivi_sim::world::Element;
 use wivi_sim::{Scene, World};
-
-/// Highest bottom of a block drawn from above, in metres (as in the PNG plan: lintels over
-/// doors are left out so that openings show).
-const TOP_VIEW_BELOW_M: f32 = 1.0;
 
 /// A colour as CSS `#rrggbb`.
 pub fn css(c: RGBColor) -> String {
@@ -67,57 +63,30 @@ pub fn floor_groups(scene: &Scene, id: &str) -> String {
             css(darken(fill, 0.45))
         );
     }
-    for solid in world.solids() {
-        let Element::Block(part) = solid.element else {
-            continue;
-        };
-        let SolidShape::Box {
-            centre_m,
-            half_m,
-            cos_yaw,
-            sin_yaw,
-        } = solid.shape
-        else {
-            continue;
-        };
-        if centre_m[2] - half_m[2] > TOP_VIEW_BELOW_M {
-            continue;
-        }
-        let color = css(plan.material_color(solid.material));
-        let along = |t: f32| {
-            [
-                centre_m[0] + cos_yaw * half_m[0] * t,
-                centre_m[1] + sin_yaw * half_m[0] * t,
-            ]
-        };
-        let line = |s: &mut String, a: [f32; 2], b: [f32; 2], color: &str, width: f32| {
-            let _ = write!(
-                s,
-                "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"{color}\" stroke-width=\"{width}\"/>",
-                a[0], -a[1], b[0], -b[1]
-            );
-        };
-        match part {
-            Part::Wall { .. } => {
+    let line = |s: &mut String, a: [f32; 2], b: [f32; 2], color: &str, width: f32| {
+        let _ = write!(
+            s,
+            "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"{color}\" stroke-width=\"{width}\"/>",
+            a[0], -a[1], b[0], -b[1]
+        );
+    };
+    for (material, mark) in wall_marks(&world) {
+        let color = css(plan.material_color(material));
+        match mark {
+            WallMark::Wall(footprint) => {
                 let _ = write!(
                     s,
                     "<polygon points=\"{}\" fill=\"{color}\"/>",
-                    points(solid.shape.footprint())
+                    points(footprint)
                 );
             }
-            Part::Glazing { .. } => line(&mut s, along(-1.0), along(1.0), &color, 0.16),
-            Part::DoorLeaf { open, .. } => {
-                let (a, b) = (along(-1.0), along(1.0));
+            WallMark::Glazing(a, b) => line(&mut s, a, b, &color, 0.16),
+            WallMark::Door {
+                leaf: (a, b),
+                swing,
+            } => {
                 line(&mut s, a, b, &color, 0.12);
-                if open {
-                    // The swing arc, from the closed position (the leaf turned −90° about
-                    // the hinge) to where the leaf stands.
-                    let r = 2.0 * half_m[0];
-                    let lean = sin_yaw.atan2(cos_yaw);
-                    let arc = (0..=16).map(|i| {
-                        let th = lean - std::f32::consts::FRAC_PI_2 * (1.0 - i as f32 / 16.0);
-                        [a[0] + r * th.cos(), a[1] + r * th.sin()]
-                    });
+                if let Some(arc) = swing {
                     let _ = write!(
                         s,
                         "<polyline points=\"{}\" fill=\"none\" stroke=\"#888888\" stroke-width=\"0.04\"/>",
