@@ -5,7 +5,7 @@
 #   libegl1, libegl-mesa0, libgl1-mesa-dri: OpenGL on EGL through llvmpipe, the camera's
 #   fallback backend (a test checks it renders what Vulkan renders);
 #   python3-numpy, python3-pil: for /usr/bin/python3 to run the dataset reader example of
-#   localizer/DATASET.md (a test runs it);
+#   dataset/DATASET.md (a test runs it);
 #   slurm-wlm, munge: a one-node Slurm for the sharded sweep's test (deploy/slurm/README.md;
 #   only the packages: the test starts its own daemons and stops them);
 #   chromium: a headless browser for the test of report.html (tools/tests/report_html.rs).

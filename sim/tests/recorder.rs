@@ -5,7 +5,7 @@ mod common;
 
 use common::{repo, small_scenario};
 use std::path::Path;
-use wivi_localizer::dataset::{Dataset, DatasetKind};
+use wivi_dataset::{Dataset, DatasetKind};
 use wivi_sim::agent::wrap_angle;
 use wivi_sim::scenario::Scenario;
 use wivi_sim::survey::{nearest_cell, record_survey, record_test, Visibility, SCENARIO_COPY};

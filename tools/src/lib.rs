@@ -3,6 +3,7 @@
 pub mod aliasing;
 pub mod bench;
 pub mod cmd;
+pub mod evaluate;
 pub mod experiment;
 pub mod explain;
 pub mod plot;
@@ -11,6 +12,7 @@ pub mod report;
 pub mod ros2;
 pub mod sweep;
 pub mod threads;
+pub mod training_table;
 
 /// Does what Unix tools do when the reader of their output goes away (`wivi dataset check D
 /// | head -1`): end quietly, killed by SIGPIPE, instead of the Rust runtime's ignored signal

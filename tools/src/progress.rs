@@ -1,7 +1,8 @@
-//! Progress bars for long runs (indicatif on stderr): records done, rate, time left.
+//! Progress bars for long runs (indicatif on stderr): records done, rate, time left; and the
+//! line that sums up a finished run.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use wivi_sim::survey::Progress;
+use wivi_sim::survey::{Progress, RunSummary};
 
 /// A bar for a run of `what` (`points`, `requests`), drawn on stderr when it is a terminal.
 pub struct RunBar {
@@ -126,4 +127,23 @@ impl TrainBar {
             }
         }
     }
+}
+
+/// One line about a finished run.
+pub fn describe(out: &std::path::Path, s: &RunSummary) -> String {
+    let resumed = if s.resumed > 0 {
+        format!(" ({} resumed from an earlier run)", s.resumed)
+    } else {
+        String::new()
+    };
+    format!(
+        "{}: {:?} dataset of day \"{}\", {} records{resumed}, K = {}; the robot drove {:.0} m in {:.2} h",
+        out.display(),
+        s.kind,
+        s.day,
+        s.records,
+        s.k,
+        s.driven_m,
+        s.robot_time_s / 3600.0
+    )
 }

@@ -7,7 +7,7 @@ mod report;
 pub use likelihoods::{CellCentre, LikelihoodsFile, QueryLikelihoods, LIKELIHOODS_SCHEMA, VECTORS};
 pub use report::{
     format_table, write_evaluation, write_report, EstimatesFile, MethodEstimates, MetricsFile,
-    TruthColumns, LIKELIHOODS_FILE,
+    TruthColumns, EVALUATION, LIKELIHOODS_FILE,
 };
 
 use crate::dataset::{Cell, Dataset};

@@ -8,6 +8,25 @@ use crate::metrics::{cdf, paper_figures, PaperFigures, Summary};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
+use wivi_dataset::out_dir::OutputKind;
+
+/// An evaluation (`wivi test --out`, a run's `results/DAY/` and `report/`): a `metrics.json`
+/// that reads as wivi's metrics file.
+pub const EVALUATION: OutputKind = OutputKind {
+    name: "evaluation",
+    is_own: |d| {
+        std::fs::read(d.join("metrics.json"))
+            .ok()
+            .and_then(|b| serde_json::from_slice::<super::MetricsFile>(&b).ok())
+            .is_some()
+    },
+    writes: &[
+        "metrics.json",
+        "estimates.json",
+        "likelihoods.json",
+        "report.md",
+    ],
+};
 
 /// `metrics.json`: `{"scenario", "seed", "n_test", "methods": {NAME: Summary}, "paper"}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -124,13 +143,13 @@ impl EstimatesFile {
 
 /// Writes `metrics.json` (indented, for people) and `estimates.json` (compact: columns of
 /// thousands of numbers, for plots) into `dir` (created if missing), atomically; refuses a
-/// `dir` that is neither new, empty nor an evaluation of wivi's ([`crate::out_dir`]).
+/// `dir` that is neither new, empty nor an evaluation of wivi's ([`wivi_dataset::out_dir`]).
 pub fn write_report(
     dir: &Path,
     metrics: &MetricsFile,
     estimates: &EstimatesFile,
 ) -> std::io::Result<()> {
-    crate::out_dir::check_out_dir(dir, &crate::out_dir::EVALUATION)
+    wivi_dataset::out_dir::check_out_dir(dir, &EVALUATION)
         .map_err(|m| std::io::Error::other(format!("{}: {m}", dir.display())))?;
     std::fs::create_dir_all(dir)?;
     let json = |bytes: serde_json::Result<Vec<u8>>| {
@@ -160,7 +179,7 @@ pub fn write_evaluation(
     estimates: &EstimatesFile,
     likelihoods: Option<&LikelihoodsFile>,
 ) -> std::io::Result<()> {
-    crate::out_dir::check_out_dir(dir, &crate::out_dir::EVALUATION)
+    wivi_dataset::out_dir::check_out_dir(dir, &EVALUATION)
         .map_err(|m| std::io::Error::other(format!("{}: {m}", dir.display())))?;
     let path = dir.join(LIKELIHOODS_FILE);
     match std::fs::remove_file(&path) {

@@ -10,7 +10,7 @@
 //! 3. `R = SᵀS/M` (eq. `correlation matrix`), K×K;
 //! 4. `S` itself.
 //!
-//! `S` is preprocessed first ([`preprocess`]): an AP not heard in a scan gets the floor value
+//! `S` is preprocessed first ([`preprocess()`]): an AP not heard in a scan gets the floor value
 //! (default −100 dBm), then each AP column is centred and scaled to unit deviation.
 //!
 //! The planes are made L×L with L = max(M, K) (K×K whenever M ≤ K, as in the paper's M = 10,

@@ -21,13 +21,13 @@
 //! floor 0 at (12.91, 16.70), where their RSSI matches the floor-3 points near (8.5, 29.2) —
 //! a labelling error of the source.
 
-use super::ImportError;
+use super::{import_error, ImportError};
 use crate::dataset::{
     Cell, Dataset, DatasetKind, Frame, Manifest, Pose, Provenance, Record, RssiMatrix,
     DEFAULT_NOT_HEARD, MAX_RSSI_DBM, MIN_RSSI_DBM, SCHEMA_VERSION,
 };
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// RSSI value of the UJI files for "AP not detected" (README).
 pub const UJI_NOT_DETECTED: i32 = 100;
@@ -90,7 +90,7 @@ struct Set {
 /// Imports month `opts.month` of the UJI folder `root` (the one holding `db/`).
 pub fn import(root: &Path, opts: &UjiOptions) -> Result<Dataset, ImportError> {
     if !root.join("db").is_dir() {
-        return Err(ImportError::new(
+        return Err(import_error(
             root,
             None,
             "is not the UJI long-term data folder: it has no db/ directory",
@@ -98,14 +98,14 @@ pub fn import(root: &Path, opts: &UjiOptions) -> Result<Dataset, ImportError> {
     }
     let dir = root.join("db").join(format!("{:02}", opts.month));
     if !dir.is_dir() {
-        return Err(ImportError::new(
+        return Err(import_error(
             &dir,
             None,
             "is not a directory: no month of that number under db/",
         ));
     }
     if opts.scans_per_query == 0 {
-        return Err(ImportError::new(
+        return Err(import_error(
             &dir,
             None,
             "scans per query must be at least 1",
@@ -311,7 +311,7 @@ fn read_sets(dir: &Path, split: Split, k: &mut Option<usize>) -> Result<Vec<Set>
         }
     }
     if sets.is_empty() {
-        return Err(ImportError::new(
+        return Err(import_error(
             dir,
             None,
             format!("holds no {}NNrss.csv set", split.prefix()),
@@ -328,7 +328,7 @@ fn read_set(dir: &Path, name: &str, k: &mut Option<usize>) -> Result<Set, Import
     let tms = read_rows(&tms_path, Some(1))?;
     for (p, rows) in [(&crd_path, &crd), (&tms_path, &tms)] {
         if rows.len() != rss.len() {
-            return Err(ImportError::new(
+            return Err(import_error(
                 p,
                 None,
                 format!(
@@ -346,7 +346,7 @@ fn read_set(dir: &Path, name: &str, k: &mut Option<usize>) -> Result<Set, Import
         let line = Some(i + 1);
         let want = *k.get_or_insert(r.len());
         if r.len() != want {
-            return Err(ImportError::new(
+            return Err(import_error(
                 &rss_path,
                 line,
                 format!(
@@ -359,9 +359,8 @@ fn read_set(dir: &Path, name: &str, k: &mut Option<usize>) -> Result<Set, Import
             .iter()
             .enumerate()
             .map(|(j, v)| {
-                rssi_value(v).map_err(|m| {
-                    ImportError::new(&rss_path, line, format!("column {}: {m}", j + 1))
-                })
+                rssi_value(v)
+                    .map_err(|m| import_error(&rss_path, line, format!("column {}: {m}", j + 1)))
             })
             .collect::<Result<Vec<i16>, _>>()?;
         let num = |v: &str, what: &str| -> Result<f64, ImportError> {
@@ -369,20 +368,20 @@ fn read_set(dir: &Path, name: &str, k: &mut Option<usize>) -> Result<Set, Import
                 .ok()
                 .filter(|x| x.is_finite())
                 .ok_or_else(|| {
-                    ImportError::new(&crd_path, line, format!("{what} \"{v}\" is not a number"))
+                    import_error(&crd_path, line, format!("{what} \"{v}\" is not a number"))
                 })
         };
         let x_m = num(&c[0], "x")?;
         let y_m = num(&c[1], "y")?;
         let floor = num(&c[2], "floor")?;
         if floor.fract() != 0.0 {
-            return Err(ImportError::new(
+            return Err(import_error(
                 &crd_path,
                 line,
                 format!("floor \"{}\" is not a whole number", c[2]),
             ));
         }
-        let t_s = timestamp_s(&t[0]).map_err(|m| ImportError::new(&tms_path, line, m))?;
+        let t_s = timestamp_s(&t[0]).map_err(|m| import_error(&tms_path, line, m))?;
         let floor = floor as i32;
         if !LIBRARY_FLOORS.contains(&floor) {
             skipped += 1;
@@ -408,22 +407,22 @@ fn read_set(dir: &Path, name: &str, k: &mut Option<usize>) -> Result<Set, Import
 }
 
 /// The rows of a CSV file as fields; `columns` checked when given.
-fn read_rows(path: &PathBuf, columns: Option<usize>) -> Result<Vec<Vec<String>>, ImportError> {
+fn read_rows(path: &Path, columns: Option<usize>) -> Result<Vec<Vec<String>>, ImportError> {
     if !path.exists() {
-        return Err(ImportError::new(path, None, "is missing"));
+        return Err(import_error(path, None, "is missing"));
     }
     let text =
-        crate::io::read_text(path, MAX_CSV_BYTES).map_err(|m| ImportError::new(path, None, m))?;
+        crate::io::read_text(path, MAX_CSV_BYTES).map_err(|m| import_error(path, None, m))?;
     let mut rows = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line_no = Some(i + 1);
         if line.trim().is_empty() {
-            return Err(ImportError::new(path, line_no, "is empty"));
+            return Err(import_error(path, line_no, "is empty"));
         }
         let fields: Vec<String> = line.split(',').map(|f| f.trim().to_string()).collect();
         if let Some(n) = columns {
             if fields.len() != n {
-                return Err(ImportError::new(
+                return Err(import_error(
                     path,
                     line_no,
                     format!("{} values where {n} are expected", fields.len()),
@@ -433,7 +432,7 @@ fn read_rows(path: &PathBuf, columns: Option<usize>) -> Result<Vec<Vec<String>>,
         rows.push(fields);
     }
     if rows.is_empty() {
-        return Err(ImportError::new(path, None, "holds no rows"));
+        return Err(import_error(path, None, "holds no rows"));
     }
     Ok(rows)
 }

@@ -7,8 +7,8 @@ use crate::features::{
     floor_dbm_problem, ColumnStats, FeatureSettings, Standardize, MIN_FLOOR_DBM,
 };
 use crate::nets::NetKind;
-use crate::train::calibrate::{Calibration, TEMPERATURE_RANGE};
-use crate::train::TrainSettings;
+use crate::settings::calibration::{Calibration, TEMPERATURE_RANGE};
+use crate::settings::TrainSettings;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -18,13 +18,7 @@ pub const MAX_PHOTOS_PER_QUERY: usize = 100_000;
 /// recipes, the validation error, calibrated networks).
 pub const MODEL_SCHEMA_VERSION: u32 = 2;
 
-/// Smallest input side LeNet takes: two conv-5 + pool-2 stages leave one pixel of 16.
-pub const MIN_INPUT_SIDE: usize = 16;
-
-/// Largest input side, in pixels: a sample's WiFi planes then take 16 MB and a batch of 32
-/// about a gigabyte with LeNet's first activations (UJI's 620 BSSIDs, all kept, make 620;
-/// wivi's photos 58).
-pub const MAX_INPUT_SIDE: usize = 1024;
+pub use crate::settings::{MAX_INPUT_SIDE, MIN_INPUT_SIDE};
 
 /// Largest deviation of an AP's RSSI over the survey, in dB: half the span from the lowest
 /// floor ([`MIN_FLOOR_DBM`]) to 0 dBm, the most any values in that span can deviate.

@@ -17,7 +17,7 @@ pub use config::{
     ModelConfig, NetworkEntry, SurveyInfo, TrainResult, MAX_INPUT_SIDE, MIN_INPUT_SIDE,
     MODEL_SCHEMA_VERSION,
 };
-pub use error::ModelError;
+pub use error::{net_failure, ModelError};
 pub use input::InputBuilder;
 pub use predict::Predictor;
 
@@ -106,6 +106,7 @@ impl Model {
                 "malformed model.json"
             };
             ModelError::new(&path, format!("line {}", e.line()), format!("{what}: {e}"))
+                .with_source(e)
         };
         let v: Version = serde_json::from_str(&text).map_err(bad_json)?;
         match v.schema_version {
@@ -188,15 +189,18 @@ impl Model {
         let path = dir.join(CONFIG_FILE);
         self.config.validate(&path)?;
         std::fs::create_dir_all(dir)
-            .map_err(|e| ModelError::new(dir, "", format!("cannot create ({e})")))?;
+            .map_err(|e| ModelError::new(dir, "", format!("cannot create ({e})")).with_source(e))?;
         for (entry, net) in self.config.networks.iter().zip(&self.networks) {
             let p = dir.join(&entry.file);
-            let bytes = weights::to_bytes(&net.tensors).map_err(|e| ModelError::net(&p, e))?;
-            write_atomic(&p, &bytes)
-                .map_err(|e| ModelError::new(&p, "", format!("cannot write ({e})")))?;
+            let bytes =
+                weights::to_bytes(&net.tensors).map_err(|e| crate::model::net_failure(&p, e))?;
+            write_atomic(&p, &bytes).map_err(|e| {
+                ModelError::new(&p, "", format!("cannot write ({e})")).with_source(e)
+            })?;
         }
-        write_atomic(&path, &config_bytes(&self.config))
-            .map_err(|e| ModelError::new(&path, "", format!("cannot write ({e})")))?;
+        write_atomic(&path, &config_bytes(&self.config)).map_err(|e| {
+            ModelError::new(&path, "", format!("cannot write ({e})")).with_source(e)
+        })?;
         self.dir = dir.to_path_buf();
         Ok(())
     }

@@ -223,6 +223,6 @@ impl<'m> Predictor<'m> {
             }
             candle_nn::ops::softmax_last_dim(&logits)?.to_vec2::<f32>()
         };
-        run().map_err(|e| ModelError::net(&file, e))
+        run().map_err(|e| crate::model::net_failure(&file, e))
     }
 }

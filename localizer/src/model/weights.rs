@@ -45,8 +45,8 @@ pub fn load(
             "missing: the model directory is incomplete (its training did not finish)",
         ));
     }
-    let bytes =
-        std::fs::read(path).map_err(|e| ModelError::new(path, "", format!("cannot read ({e})")))?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| ModelError::new(path, "", format!("cannot read ({e})")).with_source(e))?;
     let mut loaded: HashMap<String, Tensor> = candle_core::safetensors::load_buffer(&bytes, &dev)
         .map_err(|e| {
         ModelError::new(
@@ -55,8 +55,8 @@ pub fn load(
             format!("is not a readable safetensors file ({e})"),
         )
     })?;
-    let expected =
-        expected_shapes(in_channels, side, n_classes).map_err(|e| ModelError::net(path, e))?;
+    let expected = expected_shapes(in_channels, side, n_classes)
+        .map_err(|e| crate::model::net_failure(path, e))?;
     let mut tensors = Vec::with_capacity(expected.len());
     for (name, shape) in &expected {
         let Some(t) = loaded.remove(name) else {
@@ -94,6 +94,7 @@ pub fn load(
         ));
     }
     let vb = VarBuilder::from_tensors(tensors.iter().cloned().collect(), DType::F32, &dev);
-    let net = LeNet::new(vb, in_channels, side, n_classes).map_err(|e| ModelError::net(path, e))?;
+    let net = LeNet::new(vb, in_channels, side, n_classes)
+        .map_err(|e| crate::model::net_failure(path, e))?;
     Ok((net, tensors))
 }

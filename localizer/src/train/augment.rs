@@ -114,11 +114,7 @@ pub fn perturb_wifi(
     }
 }
 
-/// Depth of the scene the viewpoint perturbation assumes for a whole photo, in metres: the
-/// distance to the walls and furniture that fill most of an indoor view (corridors of
-/// teaching buildings are 2–3 m wide, rooms 6–8 m deep; a view along a corridor shows both
-/// near side walls and its far end).
-pub const VIEW_DEPTH_M: f64 = 3.0;
+pub use crate::settings::recipe::VIEW_DEPTH_M;
 
 /// Horizontal field of view the viewpoint perturbation assumes, in degrees: the RGB camera
 /// of TIAGo's head (Orbbec Astra S, 60° × 49.5°), the simulator's default.

@@ -7,23 +7,16 @@ use super::association::associate;
 use super::fit::{fit, EpochReport, TrainData};
 use super::{plan, TrainSettings};
 use crate::dataset::align::realign;
-use crate::dataset::{Dataset, DatasetError};
+use crate::dataset::Dataset;
 use crate::io::write_atomic;
 use crate::model::{config_bytes, weights, Model, ModelError, Network, TrainResult, CONFIG_FILE};
 use crate::nets::NetKind;
 use std::fs;
 use std::path::Path;
 
-/// A training run that cannot go on: bad survey data, or a model directory problem.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TrainError {
-    /// The survey dataset cannot be trained on.
-    #[error("{0}")]
-    Dataset(#[from] DatasetError),
-    /// The model cannot be written, or a network computation failed.
-    #[error("{0}")]
-    Model(#[from] ModelError),
-}
+/// A training run that cannot go on: bad survey data, or a model directory problem (a
+/// dataset's or a model's file error).
+pub type TrainError = ModelError;
 
 /// What a training run reports as it goes.
 #[derive(Debug, Clone, PartialEq)]
@@ -75,8 +68,7 @@ pub fn train_into(
             out,
             "",
             "already holds a trained model; choose another directory or remove it",
-        )
-        .into());
+        ));
     }
     crate::out_dir::check_out_dir(out, &crate::out_dir::MODEL)
         .map_err(|m| ModelError::new(out, "", m))?;
@@ -84,7 +76,7 @@ pub fn train_into(
 }
 
 fn io_err(p: &Path, e: std::io::Error) -> ModelError {
-    ModelError::new(p, "", format!("cannot write ({e})"))
+    ModelError::new(p, "", format!("cannot write ({e})")).with_source(e)
 }
 
 fn run(
@@ -95,7 +87,11 @@ fn run(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Model, TrainError> {
     if let Err((field, msg)) = settings.check() {
-        return Err(ModelError::new(out.unwrap_or(dir), format!("training.{field}"), msg).into());
+        return Err(ModelError::new(
+            out.unwrap_or(dir),
+            format!("training.{field}"),
+            msg,
+        ));
     }
     let plan = plan(data, dir, settings)?;
     let mut config = plan.config;
@@ -126,8 +122,7 @@ fn run(
                     "",
                     "holds an interrupted training of another survey or other settings; \
                      remove it or choose another directory",
-                )
-                .into());
+                ));
             }
         } else {
             write_atomic(&plan_file, &bytes).map_err(|e| io_err(&plan_file, e))?;
@@ -161,11 +156,11 @@ fn run(
                 });
                 let mut report = |e: &EpochReport| progress(&Progress::Epoch(e.clone()));
                 let (n, r) = fit(kind, &td, settings, &mut report)
-                    .map_err(|e| ModelError::net(out.unwrap_or(dir), e))?;
+                    .map_err(|e| crate::model::net_failure(out.unwrap_or(dir), e))?;
                 if let Some(p) = &partial {
                     let w = p.join(kind.file_name());
-                    let bytes =
-                        weights::to_bytes(&n.tensors).map_err(|e| ModelError::net(&w, e))?;
+                    let bytes = weights::to_bytes(&n.tensors)
+                        .map_err(|e| crate::model::net_failure(&w, e))?;
                     write_atomic(&w, &bytes).map_err(|e| io_err(&w, e))?;
                     let rf = p.join(format!("{}.json", kind.name()));
                     let json = serde_json::to_vec_pretty(&r).expect("results serialize");

@@ -123,7 +123,7 @@ impl Camera {
         let light = LightField::new(scene, &blocks);
         let tex = TextureSet::new(scene);
         let gpu = gpu::Gpu::open(params.backend)?;
-        let devices = params.devices_for(&gpu.info, wivi_localizer::threads::thread_count());
+        let devices = params.devices_for(&gpu.info, wivi_dataset::threads::thread_count());
         let renderer = Self::renderer(gpu, &params, &tex, devices)?;
         let (lo, hi) = scene.bounds();
         let grid = ChunkGrid::new(lo, hi);
@@ -179,7 +179,7 @@ impl Camera {
             params.max_views_per_submit,
             params.filter,
         )?;
-        r.filter_threads = (wivi_localizer::threads::thread_count() / devices).clamp(1, 8);
+        r.filter_threads = (wivi_dataset::threads::thread_count() / devices).clamp(1, 8);
         Ok(r)
     }
 
@@ -378,7 +378,7 @@ impl Camera {
         if p.exposure.is_fixed() {
             return Ok(vec![p.exposure.base(); views.len()]);
         }
-        let threads = wivi_localizer::threads::thread_count();
+        let threads = wivi_dataset::threads::thread_count();
         let mut meters = vec![Metering { rgb: [0.0; 3] }; views.len()];
         for_each_view(threads, pixels, per_view, &mut meters, &|img, _, m| {
             *m = exposure::meter(img)

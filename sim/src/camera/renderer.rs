@@ -350,7 +350,7 @@ impl Renderer {
             gathered: Vec::new(),
             capacity,
             last_triangles: 0,
-            filter_threads: wivi_localizer::threads::thread_count().min(8),
+            filter_threads: wivi_dataset::threads::thread_count().min(8),
         };
         for (i, t) in layers.iter().enumerate() {
             r.write_layer(i as u32, t);

@@ -17,7 +17,7 @@
 
 use super::params::{non_negative, positive, ParamError};
 use serde::{Deserialize, Serialize};
-use wivi_localizer::dataset::{MAX_RSSI_DBM, MIN_RSSI_DBM};
+use wivi_dataset::{MAX_RSSI_DBM, MIN_RSSI_DBM};
 
 /// The WiFi card of one robot; every field has a documented default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

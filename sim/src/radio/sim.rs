@@ -18,7 +18,7 @@ use super::shadowing::ShadowingField;
 use crate::scene::{Band, LogicalAp, Scene};
 use crate::world::{Crossing, World};
 use std::fmt;
-use wivi_localizer::dataset::DEFAULT_NOT_HEARD;
+use wivi_dataset::DEFAULT_NOT_HEARD;
 
 /// The seeds of a radio simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -18,11 +18,12 @@ pub use seeds::{SeedSpec, Seeds};
 pub use training::{PairCount, TrainingSpec};
 
 use crate::agent::{Place, RobotParams};
+use crate::scene::toml_error;
 use crate::scene::{Scene, SurveyPoint};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
-use wivi_localizer::dataset::Cell;
+use wivi_dataset::Cell;
 
 /// A scenario file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -76,7 +77,7 @@ pub struct Scenario {
 impl Scenario {
     /// Reads, parses and validates a scenario file and its scene.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let source = wivi_localizer::io::read_text(path, crate::scene::MAX_FILE_BYTES)
+        let source = wivi_dataset::io::read_text(path, crate::scene::MAX_FILE_BYTES)
             .map_err(|m| ScenarioError::new(path, "", m))?;
         Scenario::parse(&source, path)
     }
@@ -91,10 +92,10 @@ impl Scenario {
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let scene_path = base.join(&file.scene);
-        let scene_source = wivi_localizer::io::read_text(&scene_path, crate::scene::MAX_FILE_BYTES)
+        let scene_source = wivi_dataset::io::read_text(&scene_path, crate::scene::MAX_FILE_BYTES)
             .map_err(|m| err("scene", format!("{}: {m}", scene_path.display())))?;
-        let scene =
-            Scene::parse(&scene_source, &scene_path).map_err(|e| err("scene", e.to_string()))?;
+        let scene = Scene::parse(&scene_source, &scene_path)
+            .map_err(|e| err("scene", e.to_string()).with_source(e))?;
         let scenario = Scenario {
             seeds: file.seeds.resolve(),
             file,
@@ -144,10 +145,7 @@ impl Scenario {
             self.day_scene(d)?;
         }
         if let Some(name) = &f.survey.day {
-            self.day(name).map_err(|e| ScenarioError {
-                field: "survey.day".into(),
-                ..e
-            })?;
+            self.day(name).map_err(|e| e.at("survey.day"))?;
         }
         let s = &f.survey;
         if s.scans_per_point == 0 {
@@ -247,9 +245,6 @@ impl Scenario {
         if !t.start_yaw_deg.is_finite() {
             return Err(self.err("test.start_yaw_deg", "must be a number"));
         }
-        f.train
-            .check()
-            .map_err(|(field, m)| self.err(format!("train.{field}"), m))?;
         Ok(())
     }
 
@@ -279,13 +274,6 @@ impl Scenario {
             k: self.day_scene(day)?.logical_aps().len() as f64,
             image_px: self.file.robot.camera.size_px as f64,
         })
-    }
-
-    /// The localizer's training settings of an end-to-end run ([`TrainingSpec::settings`]).
-    pub fn train_settings(&self) -> wivi_localizer::train::TrainSettings {
-        let f = &self.file;
-        f.train
-            .settings(&f.test, f.survey.photos_per_point, &self.seeds)
     }
 
     /// The days a test run is recorded on: every day but the survey's, in file order.
@@ -363,17 +351,4 @@ impl Scenario {
             })
             .collect()
     }
-}
-
-/// A TOML error as one sentence with its line.
-fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> ScenarioError {
-    let field = match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            format!("line {}", before.matches('\n').count() + 1)
-        }
-        None => String::new(),
-    };
-    let message = e.message().trim().trim_end_matches('.').replace('\n', " ");
-    ScenarioError::new(path, field, message)
 }

@@ -1,44 +1,23 @@
-//! Errors of scene files: one sentence naming the file, the field and what is wrong.
+//! Errors of scene files: wivi's one file error ([`wivi_dataset::FileError`]), naming the
+//! file, the field and what is wrong; and the sentence for a TOML error, shared with
+//! scenario files.
 
-use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// A scene that cannot be used, with the file and field at fault.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SceneError {
-    /// The scene file (or `<memory>` for a scene parsed from a string).
-    pub file: PathBuf,
-    /// The field at fault, as a path into the file: `walls[3].thickness_m`; or `line 12`.
-    pub field: String,
-    /// What is wrong, as a phrase without a trailing full stop.
-    pub message: String,
-}
+/// A scene that cannot be used, with the file (`<memory>` for a scene parsed from a string)
+/// and the field at fault, as a path into the file: `walls[3].thickness_m`; or `line 12`.
+pub type SceneError = wivi_dataset::FileError;
 
-impl SceneError {
-    /// An error at `field` of `file`.
-    pub fn new(file: &Path, field: impl Into<String>, message: impl Into<String>) -> Self {
-        SceneError {
-            file: file.to_path_buf(),
-            field: field.into(),
-            message: message.into(),
+/// A TOML error of `path` (whose text is `text`) as one sentence naming its line, with the
+/// TOML error as its cause.
+pub(crate) fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> SceneError {
+    let field = match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            format!("line {}", before.matches('\n').count() + 1)
         }
-    }
+        None => String::new(),
+    };
+    let message = e.message().trim().trim_end_matches('.').replace('\n', " ");
+    SceneError::new(path, field, message).with_source(e.clone())
 }
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.field.is_empty() {
-            write!(f, "{}: {}", self.file.display(), self.message)
-        } else {
-            write!(
-                f,
-                "{}: {}: {}",
-                self.file.display(),
-                self.field,
-                self.message
-            )
-        }
-    }
-}
-
-impl std::error::Error for SceneError {}

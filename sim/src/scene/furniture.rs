@@ -44,9 +44,17 @@ pub enum FurnitureKind {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shape {
     /// Axis-aligned box before the yaw: width (x), depth (y), height (z), in metres.
-    Box { size_m: [f32; 3] },
+    Box {
+        /// Width, depth and height, in metres.
+        size_m: [f32; 3],
+    },
     /// Upright cylinder: radius and height, in metres.
-    Cylinder { radius_m: f32, height_m: f32 },
+    Cylinder {
+        /// Radius, in metres.
+        radius_m: f32,
+        /// Height, in metres.
+        height_m: f32,
+    },
 }
 
 /// Which primitive a piece of furniture is.

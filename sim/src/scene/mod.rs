@@ -16,6 +16,7 @@ mod validate_world;
 mod wall;
 
 pub use access_point::{AccessPoint, Band, Bssid, LogicalAp};
+pub(crate) use error::toml_error;
 pub use error::SceneError;
 pub use furniture::{Furniture, FurnitureKind, Repeat, Shape, ShapeKind};
 pub use material::{parse_hex_color, Appearance, Material, RadioLoss, Texture};
@@ -29,7 +30,7 @@ use crate::geometry::{bounds, point_in_polygon};
 use crate::radio::RadioParams;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// One building floor: outline, walls, doors, windows, rooms, furniture, APs, survey points.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -89,7 +90,7 @@ fn default_ceiling_height() -> f32 {
 impl Scene {
     /// Reads, parses and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = wivi_localizer::io::read_text(path, MAX_FILE_BYTES)
+        let text = wivi_dataset::io::read_text(path, MAX_FILE_BYTES)
             .map_err(|m| SceneError::new(path, "", m))?;
         Scene::parse(&text, path)
     }
@@ -166,22 +167,5 @@ impl Scene {
     /// Height of a wall, in metres (its own or the ceiling's).
     pub fn wall_height(&self, wall: &Wall) -> f32 {
         wall.height_m.unwrap_or(self.ceiling_height_m)
-    }
-}
-
-/// A TOML error as one sentence with its line.
-fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> SceneError {
-    let field = match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            format!("line {}", before.matches('\n').count() + 1)
-        }
-        None => String::new(),
-    };
-    let message = e.message().trim().trim_end_matches('.').replace('\n', " ");
-    SceneError {
-        file: PathBuf::from(path),
-        field,
-        message,
     }
 }

@@ -142,12 +142,12 @@ pub fn explain_run_error(
     error: RunError,
 ) -> RunError {
     let run = if survey { Run::Survey } else { Run::Test };
-    RunError::Scenario(explain(scenario, day, run, error))
+    RunError::File(explain(scenario, day, run, error))
 }
 
 fn explain(scenario: &Scenario, day: &Day, run: Run, error: RunError) -> ScenarioError {
     let (context, agent) = match error {
-        RunError::Scenario(e) => return e,
+        RunError::File(e) => return e,
         RunError::Agent { context, error } => (context, error),
         other => {
             return ScenarioError::new(&scenario.path, "", other.to_string());

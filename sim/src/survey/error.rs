@@ -3,16 +3,15 @@
 use crate::agent::AgentError;
 use crate::camera::CameraError;
 use crate::radio::RadioError;
-use crate::scenario::ScenarioError;
 use thiserror::Error;
-use wivi_localizer::dataset::DatasetError;
+use wivi_dataset::FileError;
 
 /// A run that stopped, with what it was doing.
 #[derive(Debug, Error)]
 pub enum RunError {
-    /// The scenario is not usable.
+    /// The scenario is not usable, or the dataset could not be written.
     #[error(transparent)]
-    Scenario(#[from] ScenarioError),
+    File(#[from] FileError),
     /// The robot could not get somewhere.
     #[error("{context}: {error}")]
     Agent {
@@ -27,9 +26,6 @@ pub enum RunError {
     /// The camera could not be set up or render.
     #[error("camera: {0}")]
     Camera(#[from] CameraError),
-    /// The dataset could not be written.
-    #[error(transparent)]
-    Dataset(#[from] DatasetError),
 }
 
 impl RunError {

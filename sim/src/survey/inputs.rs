@@ -8,7 +8,7 @@
 use crate::scenario::{Scenario, ScenarioFile, TrainingSpec};
 use crate::scene::Scene;
 use std::path::Path;
-use wivi_localizer::dataset::DatasetError;
+use wivi_dataset::DatasetError;
 
 /// File beside the dataset that holds a copy of the scenario it was made from.
 pub const SCENARIO_COPY: &str = "scenario.toml";
@@ -131,7 +131,7 @@ pub fn check_recording(
         if !path.exists() {
             return Err(DatasetError::new(&path, "", format!("{missing}; {advice}")));
         }
-        wivi_localizer::io::read_text(&path, crate::scene::MAX_FILE_BYTES)
+        wivi_dataset::io::read_text(&path, crate::scene::MAX_FILE_BYTES)
             .map_err(|m| DatasetError::new(&path, "", format!("{m}; {advice}")))
     };
     let path = dir.join(SCENARIO_COPY);

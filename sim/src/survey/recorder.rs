@@ -21,11 +21,11 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 use std::path::Path;
 use std::sync::mpsc::sync_channel;
-use wivi_localizer::dataset::{
+use wivi_dataset::io::write_atomic;
+use wivi_dataset::{
     Cell, DatasetKind, DatasetWriter, Frame, ImageSpec, Manifest, Photos, Pose, Provenance, Record,
     RssiMatrix, DEFAULT_NOT_HEARD, SCHEMA_VERSION,
 };
-use wivi_localizer::io::write_atomic;
 
 /// How far a run has got.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,7 +127,7 @@ fn record_day(
     ] {
         let p = out.join(name);
         write_atomic(&p, text.as_bytes()).map_err(|e| {
-            wivi_localizer::dataset::DatasetError::new(&p, "", format!("cannot write ({e})"))
+            wivi_dataset::DatasetError::new(&p, "", format!("cannot write ({e})")).with_source(e)
         })?;
     }
     let resumed = writer.done();
@@ -311,7 +311,7 @@ fn render_chunks(records: &[RecordPlan], batch: usize) -> Vec<std::ops::Range<us
 }
 
 fn panic_error() -> RunError {
-    RunError::Dataset(wivi_localizer::dataset::DatasetError::new(
+    RunError::File(wivi_dataset::DatasetError::new(
         Path::new("."),
         "",
         "the writer thread stopped unexpectedly",

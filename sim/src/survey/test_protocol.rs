@@ -7,7 +7,7 @@ use crate::agent::{AgentError, Drive, Planner, Robot};
 use crate::scenario::{Day, Scenario};
 use crate::scene::Scene;
 use crate::world::World;
-use wivi_localizer::dataset::Cell;
+use wivi_dataset::Cell;
 
 /// Least distance from the last request for the route's end to get one of its own, in metres.
 const END_REQUEST_MIN_M: f64 = 0.01;
@@ -140,5 +140,5 @@ pub fn nearest_cell(cells: &[Cell], p: [f32; 2]) -> Option<usize> {
 }
 
 fn scenario_error(s: &Scenario, field: &str, message: &str) -> RunError {
-    RunError::Scenario(crate::scenario::ScenarioError::new(&s.path, field, message))
+    RunError::File(crate::scenario::ScenarioError::new(&s.path, field, message))
 }

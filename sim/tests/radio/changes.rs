@@ -2,8 +2,8 @@
 //! reconfiguration.
 
 use super::*;
-use wivi_localizer::dataset::align::{column_map, realign};
-use wivi_localizer::dataset::RssiMatrix;
+use wivi_dataset::align::{column_map, realign};
+use wivi_dataset::RssiMatrix;
 use wivi_sim::radio::{apply_ap_changes, random_reconfiguration, ApChange};
 
 /// Readings at points around AP-2 from the changed scene, in the original scene's columns

@@ -8,6 +8,7 @@ use std::path::Path;
 use wivi_sim::radio::{RadioSeeds, RadioSim, WifiCard};
 use wivi_sim::{Scene, World};
 
+/// Seeds of every radio test.
 pub const SEEDS: RadioSeeds = RadioSeeds {
     environment: 11,
     measurement: 12,
@@ -52,6 +53,7 @@ pub fn wall(material: &str) -> String {
     )
 }
 
+/// The world and radio of `scene` on `day`.
 pub fn sim(scene: &Scene, day: u32) -> (World, RadioSim) {
     let world = World::new(scene);
     let sim = RadioSim::new(scene, &world, &WifiCard::default(), SEEDS, day).unwrap();
@@ -77,10 +79,12 @@ pub fn column(values: &[i16], k: usize, col: usize, not_heard: i16) -> Vec<f64> 
         .collect()
 }
 
+/// Mean of `v`.
 pub fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
+/// Population standard deviation of `v`.
 pub fn sd(v: &[f64]) -> f64 {
     let m = mean(v);
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt()

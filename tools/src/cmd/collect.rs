@@ -4,7 +4,6 @@ use crate::progress::RunBar;
 use anyhow::{Context, Result};
 use clap::Args;
 use std::path::PathBuf;
-use wivi_sim::scenario::Scenario;
 use wivi_sim::survey::record_test;
 
 /// Arguments of `wivi collect`.
@@ -26,11 +25,11 @@ pub struct CollectArgs {
 
 /// Runs `wivi collect`.
 pub fn run(a: CollectArgs) -> Result<()> {
-    let scenario = Scenario::load(&a.scenario)?;
+    let scenario = crate::training_table::load_scenario(&a.scenario)?;
     let mut bar = RunBar::new("requests", a.quiet);
     let summary = record_test(&scenario, &a.day, &a.out, &mut |p| bar.update(p))
         .with_context(|| format!("test run of day \"{}\" into {}", a.day, a.out.display()))?;
     bar.finish();
-    println!("{}", super::survey::describe(&a.out, &summary));
+    println!("{}", crate::progress::describe(&a.out, &summary));
     Ok(())
 }

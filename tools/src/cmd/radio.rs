@@ -30,6 +30,7 @@ pub enum RadioCmd {
         /// Scale, in pixels per metre.
         #[arg(long, default_value_t = 24.0)]
         px_per_m: f32,
+        /// The radio settings and seeds.
         #[command(flatten)]
         sim: SimArgs,
     },
@@ -41,6 +42,7 @@ pub enum RadioCmd {
         /// Scans at each survey point, one scan period apart.
         #[arg(long, default_value_t = 100)]
         scans: usize,
+        /// The radio settings and seeds.
         #[command(flatten)]
         sim: SimArgs,
     },

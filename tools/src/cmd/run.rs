@@ -5,8 +5,8 @@ use crate::experiment::{default_out, Console, Experiment};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
+use std::time::Instant;
 use wivi_localizer::evaluation::format_table;
-use wivi_sim::scenario::Scenario;
 
 /// The scenario `wivi run` and `wivi sweep` use without `--scenario`.
 pub const DEFAULT_SCENARIO: &str = "scenarios/three-months.toml";
@@ -44,7 +44,7 @@ impl RunArgs {
 
 /// The experiment these arguments describe.
 pub fn experiment(a: &RunArgs) -> Result<Experiment> {
-    let scenario = Scenario::load(&a.scenario_path())?;
+    let scenario = crate::training_table::load_scenario(&a.scenario_path())?;
     let out = a.out.clone().unwrap_or_else(|| default_out(&scenario));
     Ok(Experiment::new(scenario, &out))
 }
@@ -53,7 +53,17 @@ pub fn experiment(a: &RunArgs) -> Result<Experiment> {
 pub fn run(a: RunArgs) -> Result<()> {
     let exp = experiment(&a)?;
     let console = Console { quiet: a.quiet };
-    let (results, times) = exp.run(&console)?;
+    let mut run = exp.run(&console)?;
+    let t = Instant::now();
+    crate::report::write(
+        &exp,
+        &run.trained,
+        &run.results,
+        run.main,
+        &exp.layout.report(),
+    )?;
+    run.times.add("report", t);
+    let (results, times) = (run.results, run.times);
     for (stage, s) in &times.stages {
         console.say(format!("  {stage}: {s:.1} s"));
     }

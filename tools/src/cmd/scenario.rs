@@ -32,7 +32,7 @@ pub fn run(cmd: ScenarioCmd) -> Result<()> {
 
 /// Loads and checks the scenario at `file` ([`check_scenario`]).
 pub fn check(file: &Path) -> Result<(Scenario, ScenarioCheck)> {
-    let scenario = Scenario::load(file)?;
+    let scenario = crate::training_table::load_scenario(file)?;
     let check = check_scenario(&scenario)?;
     Ok((scenario, check))
 }

@@ -18,7 +18,6 @@ use crate::sweep::{
 use anyhow::{bail, Result};
 use clap::{Args, Subcommand};
 use std::path::{Path, PathBuf};
-use wivi_sim::scenario::Scenario;
 
 /// The share sweep's shares when neither `--ap-change` nor a kind flag is given.
 const DEFAULT_SHARES: [f32; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
@@ -194,7 +193,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         (None, true) => PathBuf::from(QUICK_SCENARIO),
         (None, false) => PathBuf::from(DEFAULT_SCENARIO),
     };
-    let scenario = Scenario::load(&path)?;
+    let scenario = crate::training_table::load_scenario(&path)?;
     let out = a.out.clone().unwrap_or_else(|| default_out(&scenario));
     let exp = Experiment::new(scenario, &out);
     let console = Console { quiet: a.quiet };

@@ -20,7 +20,7 @@ pub mod stages;
 
 pub use console::Console;
 
-use crate::cmd::test::{evaluate_dataset, TestOutcome};
+use crate::evaluate::{evaluate_dataset, TestOutcome};
 use anyhow::{anyhow, bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -130,7 +130,8 @@ pub struct StageTimes {
 }
 
 impl StageTimes {
-    fn add(&mut self, stage: impl Into<String>, since: Instant) {
+    /// Records that `stage` ran from `since` until now.
+    pub fn add(&mut self, stage: impl Into<String>, since: Instant) {
         self.stages
             .push((stage.into(), since.elapsed().as_secs_f64()));
     }
@@ -158,10 +159,23 @@ pub struct Trained {
     pub photos: Option<PhotoIndex>,
 }
 
+/// What [`Experiment::run`] made: the trained model, every test day's result, which of
+/// them is the main one, and how long each stage took.
+pub struct RunOutcome {
+    /// The model, fingerprints and photo index trained on the survey.
+    pub trained: Trained,
+    /// Every test day's result, in file order.
+    pub results: Vec<DayResult>,
+    /// Index into `results` of the main test day.
+    pub main: usize,
+    /// Seconds of each stage.
+    pub times: StageTimes,
+}
+
 impl Experiment {
     /// The experiment of `scenario` in `out`.
     pub fn new(scenario: Scenario, out: &Path) -> Experiment {
-        let settings = scenario.train_settings();
+        let settings = crate::training_table::train_settings(&scenario);
         Experiment {
             scenario,
             layout: RunLayout {
@@ -223,8 +237,9 @@ impl Experiment {
         })
     }
 
-    /// Every stage: survey, training, each test day recorded and evaluated, the report.
-    pub fn run(&self, console: &Console) -> Result<(Vec<DayResult>, StageTimes)> {
+    /// Every stage: survey, training, each test day recorded and evaluated. The report is
+    /// the caller's ([`crate::report::write`] over the run's outcome).
+    pub fn run(&self, console: &Console) -> Result<RunOutcome> {
         let main_day = self.main_test_day()?;
         let mut times = StageTimes::default();
         // Before any stage: a scenario that cannot be recorded fails here, in seconds, naming
@@ -242,7 +257,7 @@ impl Experiment {
             let t = Instant::now();
             let outcome = self.evaluate(&trained, &queries, &dir)?;
             let res = self.layout.results(&day.name);
-            crate::cmd::test::write_outcome(&res, &outcome)
+            crate::evaluate::write_outcome(&res, &outcome)
                 .with_context(|| format!("cannot write {}", res.display()))?;
             times.add(format!("evaluation {}", day.name), t);
             results.push(DayResult {
@@ -252,14 +267,16 @@ impl Experiment {
                 outcome,
             });
         }
-        let t = Instant::now();
         let main = results
             .iter()
             .position(|r| r.day == main_day)
             .unwrap_or(results.len() - 1);
-        crate::report::write(self, &trained, &results, main, &self.layout.report())?;
-        times.add("report", t);
-        Ok((results, times))
+        Ok(RunOutcome {
+            trained,
+            results,
+            main,
+            times,
+        })
     }
 
     /// Every method on `queries` (read from `dir`) with the trained model and fingerprints.

@@ -3,7 +3,7 @@
 //! an earlier run was interrupted, and made otherwise.
 
 use super::{Console, Experiment};
-use crate::cmd::survey::describe;
+use crate::progress::describe;
 use anyhow::{bail, Context, Result};
 use std::path::Path;
 use wivi_localizer::model::{Model, CONFIG_FILE};

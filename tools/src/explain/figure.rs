@@ -5,9 +5,9 @@
 
 use super::{MethodEstimate, QueryView};
 use crate::plot::font::FAMILY;
+use crate::plot::palette::method_color;
 use crate::plot::palette::viridis;
 use crate::plot::{plot_error, render_png_bytes, Canvas, FloorPlan, FloorStyle};
-use crate::report::method_color;
 use anyhow::Result;
 use plotters::prelude::*;
 use wivi_localizer::evaluation::CellCentre;
@@ -53,7 +53,7 @@ pub struct LogScale {
 
 impl LogScale {
     /// The scale of `vectors`: from the decade above their largest value down to the decade
-    /// of their smallest positive one, at most [`MAX_DECADES`].
+    /// of their smallest positive one, at most `MAX_DECADES`.
     pub fn of(vectors: &[&[f32]]) -> LogScale {
         let values = || vectors.iter().flat_map(|v| v.iter().copied());
         let max = values().fold(0.0f32, f32::max).max(f32::MIN_POSITIVE) as f64;

@@ -68,7 +68,7 @@ pub enum WallMark {
     },
 }
 
-/// The marks of the wall pieces of `world` that reach below [`TOP_VIEW_BELOW_M`] (so that
+/// The marks of the wall pieces of `world` that reach below `TOP_VIEW_BELOW_M` (so that
 /// door openings show), each with its material.
 pub fn wall_marks(world: &World) -> impl Iterator<Item = (usize, WallMark)> + '_ {
     world.solids().iter().filter_map(|s| {

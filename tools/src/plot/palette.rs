@@ -86,3 +86,29 @@ pub fn viridis(t: f64) -> RGBColor {
     let mix = |p: u8, q: u8| (p as f64 + (q as f64 - p as f64) * f).round() as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
+
+/// Colour of a method in every figure: the main four and double layer always the same.
+pub fn method_color(name: &str, fallback: usize) -> RGBColor {
+    match name {
+        "wifi" => category(0),
+        "visual" => category(1),
+        "first_layer" => category(4),
+        "double_layer" => RGBColor(0xc0, 0x10, 0x10),
+        _ => OTHER_COLORS[fallback % OTHER_COLORS.len()],
+    }
+}
+
+/// Colours of the other methods, none of them the main four's: the rest of Tableau 10 but
+/// its red (too near double layer's), then four from ColorBrewer's Dark2 (Brewer, 2002).
+const OTHER_COLORS: [RGBColor; 10] = [
+    CATEGORY[3],
+    CATEGORY[6],
+    CATEGORY[8],
+    CATEGORY[5],
+    CATEGORY[9],
+    CATEGORY[7],
+    RGBColor(0x1b, 0x9e, 0x77),
+    RGBColor(0x75, 0x70, 0xb3),
+    RGBColor(0x66, 0x66, 0x66),
+    RGBColor(0xa6, 0x76, 0x1d),
+];

@@ -12,10 +12,9 @@ pub mod trajectory;
 pub mod views;
 
 use crate::experiment::{DayResult, Experiment, Trained};
-use crate::plot::palette::category;
+use crate::plot::palette::method_color;
 use anyhow::{Context, Result};
 use charts::Line;
-use plotters::style::RGBColor;
 use std::path::Path;
 use wivi_localizer::evaluation::{write_report, MethodResult};
 
@@ -77,32 +76,6 @@ pub const FIGURES: [(&str, &str); 9] = [
         "views.png",
         "Camera views at a few test points, beside the survey's",
     ),
-];
-
-/// Colour of a method in every figure: the main four and double layer always the same.
-pub fn method_color(name: &str, fallback: usize) -> RGBColor {
-    match name {
-        "wifi" => category(0),
-        "visual" => category(1),
-        "first_layer" => category(4),
-        "double_layer" => RGBColor(0xc0, 0x10, 0x10),
-        _ => OTHER_COLORS[fallback % OTHER_COLORS.len()],
-    }
-}
-
-/// Colours of the other methods, none of them the main four's: the rest of Tableau 10 but
-/// its red (too near double layer's), then four from ColorBrewer's Dark2 (Brewer, 2002).
-const OTHER_COLORS: [RGBColor; 10] = [
-    crate::plot::palette::CATEGORY[3],
-    crate::plot::palette::CATEGORY[6],
-    crate::plot::palette::CATEGORY[8],
-    crate::plot::palette::CATEGORY[5],
-    crate::plot::palette::CATEGORY[9],
-    crate::plot::palette::CATEGORY[7],
-    RGBColor(0x1b, 0x9e, 0x77),
-    RGBColor(0x75, 0x70, 0xb3),
-    RGBColor(0x66, 0x66, 0x66),
-    RGBColor(0xa6, 0x76, 0x1d),
 ];
 
 fn find<'a>(methods: &'a [MethodResult], name: &str) -> Option<&'a MethodResult> {

@@ -57,7 +57,7 @@ struct Source {
 pub fn export_run(run: &Path, out: &Path) -> Result<ExportSummary, Ros2Error> {
     let survey = run.join("survey");
     if !survey.join("manifest.json").exists() {
-        return Err(Ros2Error::new(
+        return Err(Ros2Error::about(
             run,
             "is not a finished run (survey/manifest.json is missing)",
         ));
@@ -69,7 +69,7 @@ pub fn export_run(run: &Path, out: &Path) -> Result<ExportSummary, Ros2Error> {
         estimates: None,
     }];
     let mut days: Vec<String> = fs::read_dir(run.join("test"))
-        .map_err(|e| Ros2Error::new(&run.join("test"), format!("cannot be read ({e})")))?
+        .map_err(|e| Ros2Error::about(&run.join("test"), format!("cannot be read ({e})")))?
         .flatten()
         .filter(|e| e.path().join("manifest.json").exists())
         .map(|e| e.file_name().to_string_lossy().into_owned())
@@ -186,16 +186,16 @@ fn export(sources: &[Source], scene: &Path, out: &Path) -> Result<ExportSummary,
         .unwrap_or(Path::new("."));
     let name = out
         .file_name()
-        .ok_or_else(|| Ros2Error::new(out, "names no file"))?
+        .ok_or_else(|| Ros2Error::about(out, "names no file"))?
         .to_string_lossy();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = write_bag(sources, scene, &tmp).map_err(|e| match e {
-        Failure::Mcap(e) => Ros2Error::new(out, format!("cannot be written ({e})")),
+        Failure::Mcap(e) => Ros2Error::about(out, format!("cannot be written ({e})")),
         Failure::Input(e) => e,
     });
     let result = result.and_then(|mut s| {
         fs::rename(&tmp, out)
-            .map_err(|e| Ros2Error::new(out, format!("cannot be written ({e})")))?;
+            .map_err(|e| Ros2Error::about(out, format!("cannot be written ({e})")))?;
         s.bytes = fs::metadata(out).map(|m| m.len()).unwrap_or(0);
         Ok(s)
     });
@@ -224,7 +224,7 @@ impl From<std::io::Error> for Failure {
 
 impl From<dataset::DatasetError> for Failure {
     fn from(e: dataset::DatasetError) -> Self {
-        Failure::Input(e.into())
+        Failure::Input(e)
     }
 }
 
@@ -259,7 +259,7 @@ fn floor_plan_walls(scene: &Path) -> Result<Vec<[f64; 4]>, Failure> {
     if !scene.exists() {
         return Ok(Vec::new());
     }
-    let s = wivi_sim::scene::Scene::load(scene).map_err(|e| Failure::Input(e.into()))?;
+    let s = wivi_sim::scene::Scene::load(scene).map_err(Failure::Input)?;
     Ok(s.walls
         .iter()
         .flat_map(|w| w.segments())
@@ -314,7 +314,7 @@ fn floor_plan(walls: &[[f64; 4]], m: &Manifest) -> Vec<Marker> {
 type Estimates = HashMap<usize, Vec<(String, f64, f64)>>;
 
 fn read_estimates(path: &Path) -> Result<Estimates, Failure> {
-    let bad = |m: String| Failure::Input(Ros2Error::new(path, m));
+    let bad = |m: String| Failure::Input(Ros2Error::about(path, m));
     let text = wivi_localizer::io::read_text(path, 1 << 30).map_err(bad)?;
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| bad(format!("malformed JSON: {e}")))?;

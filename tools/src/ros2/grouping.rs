@@ -54,7 +54,10 @@ pub fn group(
         Rule::Request => {
             let topic = t.topics.request.as_deref().unwrap_or("");
             if requests.is_empty() {
-                return Err(Ros2Error::new(bag, format!("topic {topic} has no request")));
+                return Err(Ros2Error::about(
+                    bag,
+                    format!("topic {topic} has no request"),
+                ));
             }
             let max_ns = t.group.max_duration_s.map(|d| (d * 1e9) as u64);
             for (k, &r) in requests.iter().enumerate() {
@@ -71,7 +74,7 @@ pub fn group(
         }
     }
     if out.is_empty() {
-        return Err(Ros2Error::new(
+        return Err(Ros2Error::about(
             bag,
             format!(
                 "topic {}: the robot never stops within {} m for {} s (topics.toml group.radius_m, group.min_duration_s), so there is no record",

@@ -11,9 +11,9 @@
 //! seconds); when the records grouped from the messages match them, they are used, and the
 //! dataset comes back byte for byte.
 
-use super::grouping::{group, Stamped};
+use super::grouping::group;
 use super::msg;
-use super::plan::{plan, Plan};
+use super::plan::{plan, Plan, Scan1};
 use super::topics::{Kind, Rule, TopicsFile};
 use super::{fmt_ns, Ros2Error};
 use mcap::records::Record as McapRecord;
@@ -41,28 +41,6 @@ pub struct ImportSummary {
 
 const MAGIC: &[u8; 8] = b"\x89MCAP0\r\n";
 
-/// What the first pass found.
-pub(super) struct Scan1 {
-    /// The robot's poses, by time.
-    pub poses: Vec<Stamped>,
-    /// Each scan: time and (BSSID, dBm), the BSSID an index into `bssids`.
-    pub scans: Vec<(u64, Vec<(u32, i16)>)>,
-    /// Every BSSID listed, lowercase, in order of first appearance.
-    pub bssids: Vec<String>,
-    /// The requests' times.
-    pub requests: Vec<u64>,
-    /// The photos' stamps, sorted.
-    pub photo_times: Vec<u64>,
-    /// The manifest of a wivi export's metadata for these topics.
-    pub manifest: Option<Manifest>,
-    /// The record entries of that metadata.
-    pub entries: Vec<RecordEntry>,
-    /// The exported dataset's folder name in the run.
-    pub dir_name: Option<String>,
-    /// The dataset folder's other files.
-    pub attachments: Vec<(String, Vec<u8>)>,
-}
-
 /// Imports `bag` into a new dataset at `out` by `topics` (file `topics_path`); a query
 /// import takes its cells and APs from `survey`.
 pub fn import(
@@ -73,14 +51,14 @@ pub fn import(
 ) -> Result<ImportSummary, Ros2Error> {
     let t = TopicsFile::read(topics_path)?;
     if out.exists() && fs::read_dir(out).map_or(true, |mut d| d.next().is_some()) {
-        return Err(Ros2Error::new(
+        return Err(Ros2Error::about(
             out,
             "already exists and is not an empty directory; choose a new one",
         ));
     }
     let survey_manifest = match (t.kind, survey) {
         (Kind::Query, None) => {
-            return Err(Ros2Error::new(
+            return Err(Ros2Error::about(
                 topics_path,
                 "kind is \"query\": give the survey dataset its records are localized over with --survey",
             ))
@@ -89,23 +67,23 @@ pub fn import(
         (Kind::Survey, _) => None,
     };
     let file =
-        fs::File::open(bag).map_err(|e| Ros2Error::new(bag, format!("cannot be read ({e})")))?;
+        fs::File::open(bag).map_err(|e| Ros2Error::about(bag, format!("cannot be read ({e})")))?;
     if !file.metadata().is_ok_and(|m| m.is_file()) {
-        return Err(Ros2Error::new(bag, "is not a regular file"));
+        return Err(Ros2Error::about(bag, "is not a regular file"));
     }
     // SAFETY: the map is read only; a bag changed under us while importing gives wrong data
     // or a decoding error, never undefined behaviour in safe code reading bytes.
     let map = unsafe { memmap2::Mmap::map(&file) }
-        .map_err(|e| Ros2Error::new(bag, format!("cannot be read ({e})")))?;
+        .map_err(|e| Ros2Error::about(bag, format!("cannot be read ({e})")))?;
     let buf: &[u8] = &map;
     if buf.len() < 8 || &buf[..8] != MAGIC {
-        return Err(Ros2Error::new(
+        return Err(Ros2Error::about(
             bag,
             "is not an MCAP file (it does not begin with MCAP's magic bytes)",
         ));
     }
     if buf.len() < 16 || &buf[buf.len() - 8..] != MAGIC {
-        return Err(Ros2Error::new(
+        return Err(Ros2Error::about(
             bag,
             "is truncated: it does not end with MCAP's closing magic bytes (a recording cut \
              short; `mcap recover` can repair it)",
@@ -130,12 +108,12 @@ pub fn import(
         for (name, data) in &first.attachments {
             let p = tmp.join(name);
             wivi_localizer::io::write_atomic(&p, data)
-                .map_err(|e| Ros2Error::new(&p, format!("cannot be written ({e})")))?;
+                .map_err(|e| Ros2Error::about(&p, format!("cannot be written ({e})")))?;
         }
         if out.exists() {
             let _ = fs::remove_dir(out);
         }
-        fs::rename(&tmp, out).map_err(|e| Ros2Error::new(out, format!("cannot be written ({e})")))
+        fs::rename(&tmp, out).map_err(|e| Ros2Error::about(out, format!("cannot be written ({e})")))
     });
     if result.is_err() {
         let _ = fs::remove_dir_all(&tmp);
@@ -170,9 +148,9 @@ fn channels(
     topics_path: &Path,
 ) -> Result<HashMap<u16, Role>, Ros2Error> {
     let summary = mcap::Summary::read(buf)
-        .map_err(|e| Ros2Error::new(bag, format!("is damaged ({e})")))?
+        .map_err(|e| Ros2Error::about(bag, format!("is damaged ({e})")))?
         .ok_or_else(|| {
-            Ros2Error::new(
+            Ros2Error::about(
                 bag,
                 "has no summary section (a recording cut short; `mcap recover` can repair it)",
             )
@@ -206,7 +184,7 @@ fn channels(
     for (field, topic, types) in wanted {
         let Some((id, schema, enc)) = by_topic.get(topic) else {
             let all: Vec<&str> = by_topic.keys().copied().collect();
-            return Err(Ros2Error::new(
+            return Err(Ros2Error::about(
                 bag,
                 format!(
                     "has no topic {topic} ({} {field}); its topics are {}",
@@ -216,7 +194,7 @@ fn channels(
             ));
         };
         if !types.is_empty() && !types.contains(&schema.as_str()) {
-            return Err(Ros2Error::new(
+            return Err(Ros2Error::about(
                 bag,
                 format!(
                     "topic {topic} carries {} where {field} must be {}",
@@ -230,7 +208,7 @@ fn channels(
             ));
         }
         if !types.is_empty() && enc != "cdr" {
-            return Err(Ros2Error::new(
+            return Err(Ros2Error::about(
                 bag,
                 format!("topic {topic} is encoded as \"{enc}\"; wivi reads ROS 2's \"cdr\""),
             ));
@@ -244,7 +222,7 @@ fn channels(
             _ => Role::Request,
         };
         if role == Role::Tf && t.tf.is_none() {
-            return Err(Ros2Error::new(
+            return Err(Ros2Error::about(
                 topics_path,
                 format!("topics.pose {topic} is TF: say which transform is the robot's pose in [tf] parent and child"),
             ));
@@ -261,9 +239,9 @@ fn each_record<'a>(
     mut f: impl FnMut(McapRecord<'a>) -> Result<(), Ros2Error>,
 ) -> Result<(), Ros2Error> {
     let reader = mcap::read::ChunkFlattener::new(buf)
-        .map_err(|e| Ros2Error::new(bag, format!("is damaged ({e})")))?;
+        .map_err(|e| Ros2Error::about(bag, format!("is damaged ({e})")))?;
     for r in reader {
-        let r = r.map_err(|e| Ros2Error::new(bag, format!("is damaged ({e})")))?;
+        let r = r.map_err(|e| Ros2Error::about(bag, format!("is damaged ({e})")))?;
         f(r)?;
     }
     Ok(())
@@ -300,7 +278,7 @@ fn first_pass(
                 };
                 let topic = topic_of.get(&header.channel_id).map_or("", String::as_str);
                 let bad = |m: String| {
-                    Ros2Error::new(
+                    Ros2Error::about(
                         bag,
                         format!(
                             "topic {topic}: the message at {} {m}",
@@ -397,7 +375,7 @@ fn first_pass(
             }
             _ => String::new(),
         };
-        return Err(Ros2Error::new(
+        return Err(Ros2Error::about(
             bag,
             format!("topic {topic} has no pose{what}"),
         ));
@@ -483,7 +461,7 @@ fn write(
                 return Ok(());
             }
             let bad = |m: String| {
-                Ros2Error::new(
+                Ros2Error::about(
                     bag,
                     format!(
                         "topic {image_topic}: the photo at {} {m}",
@@ -523,7 +501,7 @@ fn write(
     }
     flush(&mut pending, &mut writer, spec, &mut manifest, &mut next)?;
     if next < plan.records.len() {
-        return Err(Ros2Error::new(
+        return Err(Ros2Error::about(
             bag,
             format!("topic {image_topic}: record {next}'s photos could not all be read back"),
         ));
@@ -536,5 +514,5 @@ fn write(
 
 /// The manifest of the dataset just written in `dir`.
 fn written_manifest(dir: &Path) -> Result<Manifest, Ros2Error> {
-    Ok(dataset::read_manifest(dir)?)
+    dataset::read_manifest(dir)
 }

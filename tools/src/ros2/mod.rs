@@ -14,59 +14,9 @@ pub mod msg;
 mod plan;
 pub mod topics;
 
-use std::fmt;
-use std::path::{Path, PathBuf};
-
-/// What went wrong with a bag, a dataset or a topics file: the file and one sentence.
-#[derive(Debug)]
-pub struct Ros2Error {
-    /// The file (or directory) at fault.
-    pub path: PathBuf,
-    /// What is wrong with it, naming the topic or field.
-    pub message: String,
-}
-
-impl Ros2Error {
-    /// An error about `path`.
-    pub fn new(path: &Path, message: impl Into<String>) -> Self {
-        Ros2Error {
-            path: path.to_path_buf(),
-            message: message.into(),
-        }
-    }
-}
-
-impl fmt::Display for Ros2Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.path.display(), self.message)
-    }
-}
-
-impl std::error::Error for Ros2Error {}
-
-impl Ros2Error {
-    /// The error of a file, with the field at fault (if any) before the message.
-    fn located(path: std::path::PathBuf, field: &str, message: String) -> Self {
-        let message = if field.is_empty() {
-            message
-        } else {
-            format!("{field}: {message}")
-        };
-        Ros2Error { path, message }
-    }
-}
-
-impl From<wivi_localizer::dataset::DatasetError> for Ros2Error {
-    fn from(e: wivi_localizer::dataset::DatasetError) -> Self {
-        Ros2Error::located(e.file, &e.field, e.message)
-    }
-}
-
-impl From<wivi_sim::scene::SceneError> for Ros2Error {
-    fn from(e: wivi_sim::scene::SceneError) -> Self {
-        Ros2Error::located(e.file, &e.field, e.message)
-    }
-}
+/// What went wrong with a bag, a dataset or a topics file: wivi's one file error
+/// ([`wivi_localizer::dataset::FileError`]), its message naming the topic or field.
+pub type Ros2Error = wivi_localizer::dataset::FileError;
 
 /// Seconds since the epoch as nanoseconds (ROS time), rounded to the nearest.
 pub fn ns_of(t_s: f64) -> u64 {

@@ -1,8 +1,7 @@
 //! What records and manifest a bag's grouped messages make (`wivi import mcap`), before any
 //! photo is decoded: cells, APs, times, headings and the RSSI matrices.
 
-use super::grouping::{inside, pose_at, Window};
-use super::import::Scan1;
+use super::grouping::{inside, pose_at, Stamped, Window};
 use super::topics::TopicsFile;
 use super::{fmt_ns, msg, s_of, Ros2Error};
 use std::collections::{BTreeSet, HashMap};
@@ -11,6 +10,28 @@ use wivi_localizer::dataset::{
     Cell, DatasetKind, Frame, Manifest, Pose, Provenance, Record, RecordEntry, RssiMatrix,
     DEFAULT_NOT_HEARD, MAX_RSSI_DBM, MIN_RSSI_DBM, SCHEMA_VERSION,
 };
+
+/// What the first pass over a bag found (`import`), for the plan.
+pub(super) struct Scan1 {
+    /// The robot's poses, by time.
+    pub poses: Vec<Stamped>,
+    /// Each scan: time and (BSSID, dBm), the BSSID an index into `bssids`.
+    pub scans: Vec<(u64, Vec<(u32, i16)>)>,
+    /// Every BSSID listed, lowercase, in order of first appearance.
+    pub bssids: Vec<String>,
+    /// The requests' times.
+    pub requests: Vec<u64>,
+    /// The photos' stamps, sorted.
+    pub photo_times: Vec<u64>,
+    /// The manifest of a wivi export's metadata for these topics.
+    pub manifest: Option<Manifest>,
+    /// The record entries of that metadata.
+    pub entries: Vec<RecordEntry>,
+    /// The exported dataset's folder name in the run.
+    pub dir_name: Option<String>,
+    /// The dataset folder's other files.
+    pub attachments: Vec<(String, Vec<u8>)>,
+}
 
 /// Everything about the dataset but its photos' pixels.
 pub struct Plan {
@@ -40,7 +61,7 @@ pub fn plan(
     for (i, w) in windows.iter().enumerate() {
         let scans = inside(|k| s.scans[k].0, s.scans.len(), w);
         if scans.is_empty() {
-            return Err(Ros2Error::new(
+            return Err(Ros2Error::about(
                 bag,
                 format!(
                     "topic {wifi} has no scan in record {i} (from {}), and a record needs one",
@@ -51,7 +72,7 @@ pub fn plan(
         let photos = if t.topics.image.is_some() {
             let r = inside(|k| s.photo_times[k], s.photo_times.len(), w);
             if r.is_empty() {
-                return Err(Ros2Error::new(
+                return Err(Ros2Error::about(
                     bag,
                     format!(
                         "topic {} has no photo in record {i} (from {}), and a record needs one",
@@ -71,7 +92,7 @@ pub fn plan(
                     continue;
                 }
                 if !(MIN_RSSI_DBM..=MAX_RSSI_DBM).contains(v) {
-                    return Err(Ros2Error::new(
+                    return Err(Ros2Error::about(
                         bag,
                         format!(
                             "topic {wifi}: the scan at {} gives {b} {v} dBm, outside [{MIN_RSSI_DBM}, {MAX_RSSI_DBM}] dBm",

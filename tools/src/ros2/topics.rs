@@ -115,18 +115,18 @@ impl TopicsFile {
     /// Reads and checks `path`.
     pub fn read(path: &Path) -> Result<TopicsFile, Ros2Error> {
         let text =
-            wivi_localizer::io::read_text(path, 1 << 20).map_err(|m| Ros2Error::new(path, m))?;
+            wivi_localizer::io::read_text(path, 1 << 20).map_err(|m| Ros2Error::about(path, m))?;
         let t: TopicsFile = toml::from_str(&text).map_err(|e| {
             let line = e
                 .span()
                 .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
             let what = e.message().trim_end_matches('\n').replace('\n', " ");
             match line {
-                Some(l) => Ros2Error::new(path, format!("line {l}: {what}")),
-                None => Ros2Error::new(path, what),
+                Some(l) => Ros2Error::about(path, format!("line {l}: {what}")),
+                None => Ros2Error::about(path, what),
             }
         })?;
-        let bad = |m: &str| Err(Ros2Error::new(path, m));
+        let bad = |m: &str| Err(Ros2Error::about(path, m));
         if t.group.rule == Rule::Request && t.topics.request.is_none() {
             return bad("group.rule is \"request\" but topics.request names no topic");
         }

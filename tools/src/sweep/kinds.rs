@@ -12,7 +12,7 @@
 //! changes a superset of the APs of a smaller one (sim's `changes_of_kind`), so the levels of
 //! one seed differ only by the change swept.
 
-use super::stats::summarize_kind;
+use super::stats::{method_names, stats};
 use crate::experiment::{stages, Console, Experiment, Trained};
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
@@ -315,7 +315,10 @@ pub fn kind_variant(
     };
     d.changes.aps = changes.clone();
     let text = toml::to_string(&f).context("cannot write the sweep's scenario")?;
-    Ok((Scenario::parse(&text, &scenario.path)?, changes))
+    Ok((
+        crate::training_table::parse_scenario(&text, &scenario.path)?,
+        changes,
+    ))
 }
 
 /// Directory name of a kind-sweep point: `day90-remove2-seed0`, `day90-light-night-seed1`.
@@ -360,6 +363,41 @@ pub fn kind_sweep(sweep: &KindLevels, power_aps: usize, points: Vec<KindPoint>) 
         summary: summarize_kind(&sweep.levels, &points),
         points,
     }
+}
+
+/// Per method, the RMSE and ≤ 2 m statistics at each level of a kind sweep's `points`.
+pub fn summarize_kind(levels: &[Level], points: &[KindPoint]) -> BTreeMap<String, Vec<KindStat>> {
+    let mut out: BTreeMap<String, Vec<KindStat>> = BTreeMap::new();
+    for name in method_names(points.first().map(|p| &p.methods)) {
+        let per: Vec<KindStat> = levels
+            .iter()
+            .filter_map(|&level| {
+                let of_level: Vec<&Summary> = points
+                    .iter()
+                    .filter(|p| p.level == level)
+                    .filter_map(|p| p.methods.get(&name))
+                    .collect();
+                (!of_level.is_empty()).then(|| {
+                    let rmse: Vec<f64> = of_level.iter().map(|s| s.rmse_m).collect();
+                    let under: Vec<f64> = of_level.iter().map(|s| s.under_2m).collect();
+                    let (mean, std, min, max) = stats(&rmse);
+                    let (u_mean, u_std, _, _) = stats(&under);
+                    KindStat {
+                        level,
+                        rmse_mean_m: mean,
+                        rmse_std_m: std,
+                        rmse_min_m: min,
+                        rmse_max_m: max,
+                        under_2m_mean: u_mean,
+                        under_2m_std: u_std,
+                        runs: of_level.len(),
+                    }
+                })
+            })
+            .collect();
+        out.insert(name, per);
+    }
+    out
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@ const SETTINGS: PointSettings = PointSettings {
 
 fn quick() -> Scenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/quick.toml");
-    Scenario::load(&path).unwrap()
+    crate::training_table::load_scenario(&path).unwrap()
 }
 
 fn pieces(text: &str) -> Vec<String> {
@@ -262,4 +262,50 @@ fn levels_and_points_round_trip_through_json() {
         point_dir("day90", ChangeKind::Power, levels[1], 0),
         "day90-power3dB-seed0"
     );
+}
+
+/// A method's figures with only the RMSE and the ≤ 2 m share set.
+fn summary(rmse_m: f64, under_2m: f64) -> Summary {
+    Summary {
+        rmse_m,
+        mae_m: 0.0,
+        std_m: 0.0,
+        mean_m: 0.0,
+        median_m: 0.0,
+        p90_m: 0.0,
+        max_m: 0.0,
+        under_1m: 0.0,
+        under_2m,
+        under_3m: 0.0,
+    }
+}
+
+#[test]
+fn kind_statistics_are_taken_per_level_over_the_seeds() {
+    let p = |level, seed_index, rmse, under| KindPoint {
+        level,
+        seed_index,
+        changes: Vec::new(),
+        light: Light::Day,
+        people: 0,
+        n_test: 4,
+        methods: BTreeMap::from([("visual".to_string(), summary(rmse, under))]),
+    };
+    let (day, night) = (Level::Light(Light::Day), Level::Light(Light::Night));
+    let pts = [
+        p(day, 0, 1.0, 0.5),
+        p(day, 1, 2.0, 1.0),
+        p(night, 0, 5.0, 0.25),
+        p(night, 1, 1.0, 0.75),
+        p(night, 2, 3.0, 0.5),
+    ];
+    let s = &summarize_kind(&[day, night], &pts)["visual"];
+    assert_eq!(s.len(), 2);
+    assert_eq!((s[0].level, s[0].runs), (day, 2));
+    assert_eq!((s[0].rmse_mean_m, s[0].rmse_std_m), (1.5, 0.5));
+    assert_eq!((s[0].under_2m_mean, s[0].under_2m_std), (0.75, 0.25));
+    assert_eq!((s[1].rmse_min_m, s[1].rmse_max_m, s[1].runs), (1.0, 5.0, 3));
+    assert_eq!(s[1].rmse_mean_m, 3.0);
+    assert!((s[1].rmse_std_m - (8.0f64 / 3.0).sqrt()).abs() < 1e-12);
+    assert_eq!(s[1].under_2m_mean, 0.5);
 }

@@ -194,7 +194,10 @@ pub fn variant(
     f.seeds.changes = Some(sub_seed(scenario.seeds.changes, &label));
     f.seeds.radio_measurement = Some(sub_seed(scenario.seeds.radio_measurement, &label));
     let text = toml::to_string(&f).context("cannot write the sweep's scenario")?;
-    Ok(Scenario::parse(&text, &scenario.path)?)
+    Ok(crate::training_table::parse_scenario(
+        &text,
+        &scenario.path,
+    )?)
 }
 
 /// Directory name of a sweep point.
@@ -286,7 +289,7 @@ mod variant_tests {
     #[test]
     fn a_sweep_day_has_exactly_the_changes_the_sweep_records() {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/quick.toml");
-        let s = Scenario::load(&path).unwrap();
+        let s = crate::training_table::load_scenario(&path).unwrap();
         let n = s.scene.access_points.len();
         for (fraction, seed_index) in [(0.0, 0), (0.5, 0), (0.5, 1), (1.0, 2)] {
             let v = variant(&s, "day90", fraction, 10.0, seed_index).unwrap();

@@ -3,8 +3,8 @@
 
 use super::SweepFile;
 use crate::plot::font::FAMILY;
+use crate::plot::palette::method_color;
 use crate::plot::{plot_error, render_png};
-use crate::report::method_color;
 use anyhow::Result;
 use plotters::prelude::*;
 use std::path::Path;

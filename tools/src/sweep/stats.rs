@@ -2,7 +2,6 @@
 //! (the kind sweeps), the mean, population standard deviation and range of the RMSE, and the
 //! mean and standard deviation of the share of errors of at most 2 m.
 
-use super::kinds::{KindPoint, KindStat, Level};
 use super::{SweepPoint, SweepStat};
 use std::collections::BTreeMap;
 use wivi_localizer::metrics::Summary;
@@ -18,7 +17,7 @@ pub fn stats(v: &[f64]) -> (f64, f64, f64, f64) {
 }
 
 /// The method names of the first point (every point of a sweep has the same).
-fn method_names(first: Option<&BTreeMap<String, Summary>>) -> Vec<String> {
+pub(super) fn method_names(first: Option<&BTreeMap<String, Summary>>) -> Vec<String> {
     first
         .map(|m| m.keys().cloned().collect())
         .unwrap_or_default()
@@ -54,45 +53,9 @@ pub fn summarize(fractions: &[f32], points: &[SweepPoint]) -> BTreeMap<String, V
     out
 }
 
-/// Per method, the RMSE and ≤ 2 m statistics at each level of a kind sweep's `points`.
-pub fn summarize_kind(levels: &[Level], points: &[KindPoint]) -> BTreeMap<String, Vec<KindStat>> {
-    let mut out: BTreeMap<String, Vec<KindStat>> = BTreeMap::new();
-    for name in method_names(points.first().map(|p| &p.methods)) {
-        let per: Vec<KindStat> = levels
-            .iter()
-            .filter_map(|&level| {
-                let of_level: Vec<&Summary> = points
-                    .iter()
-                    .filter(|p| p.level == level)
-                    .filter_map(|p| p.methods.get(&name))
-                    .collect();
-                (!of_level.is_empty()).then(|| {
-                    let rmse: Vec<f64> = of_level.iter().map(|s| s.rmse_m).collect();
-                    let under: Vec<f64> = of_level.iter().map(|s| s.under_2m).collect();
-                    let (mean, std, min, max) = stats(&rmse);
-                    let (u_mean, u_std, _, _) = stats(&under);
-                    KindStat {
-                        level,
-                        rmse_mean_m: mean,
-                        rmse_std_m: std,
-                        rmse_min_m: min,
-                        rmse_max_m: max,
-                        under_2m_mean: u_mean,
-                        under_2m_std: u_std,
-                        runs: of_level.len(),
-                    }
-                })
-            })
-            .collect();
-        out.insert(name, per);
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use wivi_sim::camera::Light;
 
     pub(crate) fn summary(rmse_m: f64, under_2m: f64) -> Summary {
         Summary {
@@ -133,35 +96,5 @@ mod tests {
             (s[1].rmse_mean_m, s[1].rmse_std_m, s[1].runs),
             (4.0, 0.0, 1)
         );
-    }
-
-    #[test]
-    fn kind_statistics_are_taken_per_level_over_the_seeds() {
-        let p = |level, seed_index, rmse, under| KindPoint {
-            level,
-            seed_index,
-            changes: Vec::new(),
-            light: Light::Day,
-            people: 0,
-            n_test: 4,
-            methods: BTreeMap::from([("visual".to_string(), summary(rmse, under))]),
-        };
-        let (day, night) = (Level::Light(Light::Day), Level::Light(Light::Night));
-        let pts = [
-            p(day, 0, 1.0, 0.5),
-            p(day, 1, 2.0, 1.0),
-            p(night, 0, 5.0, 0.25),
-            p(night, 1, 1.0, 0.75),
-            p(night, 2, 3.0, 0.5),
-        ];
-        let s = &summarize_kind(&[day, night], &pts)["visual"];
-        assert_eq!(s.len(), 2);
-        assert_eq!((s[0].level, s[0].runs), (day, 2));
-        assert_eq!((s[0].rmse_mean_m, s[0].rmse_std_m), (1.5, 0.5));
-        assert_eq!((s[0].under_2m_mean, s[0].under_2m_std), (0.75, 0.25));
-        assert_eq!((s[1].rmse_min_m, s[1].rmse_max_m, s[1].runs), (1.0, 5.0, 3));
-        assert_eq!(s[1].rmse_mean_m, 3.0);
-        assert!((s[1].rmse_std_m - (8.0f64 / 3.0).sqrt()).abs() < 1e-12);
-        assert_eq!(s[1].under_2m_mean, 0.5);
     }
 }

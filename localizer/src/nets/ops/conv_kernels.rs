@@ -166,24 +166,34 @@ unsafe fn forward_generic<V: V16, const OT: usize, const NV: usize>(
     out: *mut f32,
     stride: usize,
 ) {
-    debug_assert!(pk.tile_o == OT && pk.tile_v == NV || pk.isa == Isa::Portable);
-    let step = LANES * NV;
-    let n = g.wide_len();
-    let group_taps = g.c * KK * OT;
-    let mut p0 = 0;
-    while p0 < n {
-        let len = (n - p0).min(step);
-        for grp in 0..pk.groups {
-            let taps = pk.taps.as_ptr().add(grp * group_taps);
-            let bias = pk.bias.as_ptr().add(grp * OT);
-            let out = out.add(grp * OT * stride + p0);
-            if len == step {
-                forward_tile_run::<V, OT, NV, true>(taps, bias, x.add(p0), g, len, out, stride);
-            } else {
-                forward_tile_run::<V, OT, NV, false>(taps, bias, x.add(p0), g, len, out, stride);
+    unsafe {
+        debug_assert!(pk.tile_o == OT && pk.tile_v == NV || pk.isa == Isa::Portable);
+        let step = LANES * NV;
+        let n = g.wide_len();
+        let group_taps = g.c * KK * OT;
+        let mut p0 = 0;
+        while p0 < n {
+            let len = (n - p0).min(step);
+            for grp in 0..pk.groups {
+                let taps = pk.taps.as_ptr().add(grp * group_taps);
+                let bias = pk.bias.as_ptr().add(grp * OT);
+                let out = out.add(grp * OT * stride + p0);
+                if len == step {
+                    forward_tile_run::<V, OT, NV, true>(taps, bias, x.add(p0), g, len, out, stride);
+                } else {
+                    forward_tile_run::<V, OT, NV, false>(
+                        taps,
+                        bias,
+                        x.add(p0),
+                        g,
+                        len,
+                        out,
+                        stride,
+                    );
+                }
             }
+            p0 += step;
         }
-        p0 += step;
     }
 }
 
@@ -198,40 +208,42 @@ unsafe fn forward_tile_run<V: V16, const OT: usize, const NV: usize, const FULL:
     out: *mut f32,
     stride: usize,
 ) {
-    let mut acc = [[V::zero(); NV]; OT];
-    for (o, row) in acc.iter_mut().enumerate() {
-        let b = V::splat(*bias.add(o));
-        for a in row.iter_mut() {
-            *a = b;
-        }
-    }
-    let plane = g.h * g.w;
-    for c in 0..g.c {
-        for ky in 0..K {
-            let xr = x.add(c * plane + ky * g.w);
-            for kx in 0..K {
-                let xp = xr.add(kx);
-                let mut xv = [V::zero(); NV];
-                for (v, xv) in xv.iter_mut().enumerate() {
-                    *xv = if FULL {
-                        V::load(xp.add(v * LANES))
-                    } else {
-                        V::load_first(xp.add(v * LANES), len.saturating_sub(v * LANES))
-                    };
-                }
-                for (o, row) in acc.iter_mut().enumerate() {
-                    let wb = V::splat(*taps.add(o));
-                    for (a, xv) in row.iter_mut().zip(xv.iter()) {
-                        *a = wb.mul_add(*xv, *a);
-                    }
-                }
-                taps = taps.add(OT);
+    unsafe {
+        let mut acc = [[V::zero(); NV]; OT];
+        for (o, row) in acc.iter_mut().enumerate() {
+            let b = V::splat(*bias.add(o));
+            for a in row.iter_mut() {
+                *a = b;
             }
         }
-    }
-    for (o, row) in acc.iter().enumerate() {
-        for (v, a) in row.iter().enumerate() {
-            a.store(out.add(o * stride + v * LANES));
+        let plane = g.h * g.w;
+        for c in 0..g.c {
+            for ky in 0..K {
+                let xr = x.add(c * plane + ky * g.w);
+                for kx in 0..K {
+                    let xp = xr.add(kx);
+                    let mut xv = [V::zero(); NV];
+                    for (v, xv) in xv.iter_mut().enumerate() {
+                        *xv = if FULL {
+                            V::load(xp.add(v * LANES))
+                        } else {
+                            V::load_first(xp.add(v * LANES), len.saturating_sub(v * LANES))
+                        };
+                    }
+                    for (o, row) in acc.iter_mut().enumerate() {
+                        let wb = V::splat(*taps.add(o));
+                        for (a, xv) in row.iter_mut().zip(xv.iter()) {
+                            *a = wb.mul_add(*xv, *a);
+                        }
+                    }
+                    taps = taps.add(OT);
+                }
+            }
+        }
+        for (o, row) in acc.iter().enumerate() {
+            for (v, a) in row.iter().enumerate() {
+                a.store(out.add(o * stride + v * LANES));
+            }
         }
     }
 }
@@ -303,26 +315,28 @@ unsafe fn weight_grad_generic<V: V16, const OT: usize>(
     out_channels: usize,
     dw: *mut f32,
 ) {
-    let n = g.wide_len();
-    let full_runs = n / LANES;
-    let plane = g.h * g.w;
-    for c in 0..g.c {
-        for ky in 0..K {
-            let xr = x.add(c * plane + ky * g.w);
-            for o0 in (0..out_channels).step_by(OT) {
-                let dyo = dy.add(o0 * stride);
-                let mut acc = [[V::zero(); K]; OT];
-                for r in 0..full_runs {
-                    wgrad_run::<V, OT, true>(&mut acc, xr, dyo, stride, r * LANES, LANES);
-                }
-                if !n.is_multiple_of(LANES) {
-                    let p0 = full_runs * LANES;
-                    wgrad_run::<V, OT, false>(&mut acc, xr, dyo, stride, p0, n - p0);
-                }
-                for (j, row) in acc.iter().enumerate() {
-                    let base = ((o0 + j) * g.c + c) * KK + ky * K;
-                    for (kx, a) in row.iter().enumerate() {
-                        *dw.add(base + kx) = lane_sum(a.to_array());
+    unsafe {
+        let n = g.wide_len();
+        let full_runs = n / LANES;
+        let plane = g.h * g.w;
+        for c in 0..g.c {
+            for ky in 0..K {
+                let xr = x.add(c * plane + ky * g.w);
+                for o0 in (0..out_channels).step_by(OT) {
+                    let dyo = dy.add(o0 * stride);
+                    let mut acc = [[V::zero(); K]; OT];
+                    for r in 0..full_runs {
+                        wgrad_run::<V, OT, true>(&mut acc, xr, dyo, stride, r * LANES, LANES);
+                    }
+                    if !n.is_multiple_of(LANES) {
+                        let p0 = full_runs * LANES;
+                        wgrad_run::<V, OT, false>(&mut acc, xr, dyo, stride, p0, n - p0);
+                    }
+                    for (j, row) in acc.iter().enumerate() {
+                        let base = ((o0 + j) * g.c + c) * KK + ky * K;
+                        for (kx, a) in row.iter().enumerate() {
+                            *dw.add(base + kx) = lane_sum(a.to_array());
+                        }
                     }
                 }
             }
@@ -340,19 +354,21 @@ unsafe fn wgrad_run<V: V16, const OT: usize, const FULL: bool>(
     p0: usize,
     len: usize,
 ) {
-    let mut dv = [V::zero(); OT];
-    for (j, d) in dv.iter_mut().enumerate() {
-        *d = V::load(dy.add(j * stride + p0));
-    }
-    for kx in 0..K {
-        let xp = xr.add(p0 + kx);
-        let xv = if FULL {
-            V::load(xp)
-        } else {
-            V::load_first(xp, len)
-        };
-        for (row, d) in acc.iter_mut().zip(dv.iter()) {
-            row[kx] = d.mul_add(xv, row[kx]);
+    unsafe {
+        let mut dv = [V::zero(); OT];
+        for (j, d) in dv.iter_mut().enumerate() {
+            *d = V::load(dy.add(j * stride + p0));
+        }
+        for kx in 0..K {
+            let xp = xr.add(p0 + kx);
+            let xv = if FULL {
+                V::load(xp)
+            } else {
+                V::load_first(xp, len)
+            };
+            for (row, d) in acc.iter_mut().zip(dv.iter()) {
+                row[kx] = d.mul_add(xv, row[kx]);
+            }
         }
     }
 }
@@ -366,15 +382,15 @@ mod x86 {
 
     #[target_feature(enable = "avx512f")]
     pub unsafe fn forward_avx512_8x3(p: &Packed, x: *const f32, g: Grid, o: *mut f32, s: usize) {
-        forward_generic::<Avx512, 8, 3>(p, x, g, o, s)
+        unsafe { forward_generic::<Avx512, 8, 3>(p, x, g, o, s) }
     }
     #[target_feature(enable = "avx512f")]
     pub unsafe fn forward_avx512_6x4(p: &Packed, x: *const f32, g: Grid, o: *mut f32, s: usize) {
-        forward_generic::<Avx512, 6, 4>(p, x, g, o, s)
+        unsafe { forward_generic::<Avx512, 6, 4>(p, x, g, o, s) }
     }
     #[target_feature(enable = "avx2,fma")]
     pub unsafe fn forward_avx2_6x1(p: &Packed, x: *const f32, g: Grid, o: *mut f32, s: usize) {
-        forward_generic::<Avx2, 6, 1>(p, x, g, o, s)
+        unsafe { forward_generic::<Avx2, 6, 1>(p, x, g, o, s) }
     }
     #[target_feature(enable = "avx512f")]
     pub unsafe fn wgrad_avx512<const OT: usize>(
@@ -385,7 +401,7 @@ mod x86 {
         o: usize,
         dw: *mut f32,
     ) {
-        weight_grad_generic::<Avx512, OT>(x, g, dy, s, o, dw)
+        unsafe { weight_grad_generic::<Avx512, OT>(x, g, dy, s, o, dw) }
     }
     #[target_feature(enable = "avx2,fma")]
     pub unsafe fn wgrad_avx2(
@@ -396,6 +412,6 @@ mod x86 {
         o: usize,
         dw: *mut f32,
     ) {
-        weight_grad_generic::<Avx2, 1>(x, g, dy, s, o, dw)
+        unsafe { weight_grad_generic::<Avx2, 1>(x, g, dy, s, o, dw) }
     }
 }

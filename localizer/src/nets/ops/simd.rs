@@ -91,17 +91,19 @@ impl V16 for Portable {
     }
     #[inline(always)]
     unsafe fn load(p: *const f32) -> Self {
-        Portable(std::ptr::read_unaligned(p as *const [f32; LANES]))
+        unsafe { Portable(std::ptr::read_unaligned(p as *const [f32; LANES])) }
     }
     #[inline(always)]
     unsafe fn load_first(p: *const f32, n: usize) -> Self {
-        let mut v = [0.0; LANES];
-        std::ptr::copy_nonoverlapping(p, v.as_mut_ptr(), n.min(LANES));
-        Portable(v)
+        unsafe {
+            let mut v = [0.0; LANES];
+            std::ptr::copy_nonoverlapping(p, v.as_mut_ptr(), n.min(LANES));
+            Portable(v)
+        }
     }
     #[inline(always)]
     unsafe fn store(self, p: *mut f32) {
-        std::ptr::write_unaligned(p as *mut [f32; LANES], self.0)
+        unsafe { std::ptr::write_unaligned(p as *mut [f32; LANES], self.0) }
     }
     #[inline(always)]
     unsafe fn mul_add(self, a: Self, acc: Self) -> Self {
@@ -132,51 +134,63 @@ mod x86 {
     /// Lane mask for `_mm256_maskload_ps`: lanes below `n` set.
     #[inline(always)]
     unsafe fn mask8(n: usize) -> __m256i {
-        let idx = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-        _mm256_cmpgt_epi32(_mm256_set1_epi32(n.min(8) as i32), idx)
+        unsafe {
+            let idx = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+            _mm256_cmpgt_epi32(_mm256_set1_epi32(n.min(8) as i32), idx)
+        }
     }
 
     impl V16 for Avx2 {
         #[inline(always)]
         unsafe fn zero() -> Self {
-            Avx2(_mm256_setzero_ps(), _mm256_setzero_ps())
+            unsafe { Avx2(_mm256_setzero_ps(), _mm256_setzero_ps()) }
         }
         #[inline(always)]
         unsafe fn splat(x: f32) -> Self {
-            let v = _mm256_set1_ps(x);
-            Avx2(v, v)
+            unsafe {
+                let v = _mm256_set1_ps(x);
+                Avx2(v, v)
+            }
         }
         #[inline(always)]
         unsafe fn load(p: *const f32) -> Self {
-            Avx2(_mm256_loadu_ps(p), _mm256_loadu_ps(p.add(8)))
+            unsafe { Avx2(_mm256_loadu_ps(p), _mm256_loadu_ps(p.add(8))) }
         }
         #[inline(always)]
         unsafe fn load_first(p: *const f32, n: usize) -> Self {
-            let lo = _mm256_maskload_ps(p, mask8(n));
-            let hi = if n > 8 {
-                _mm256_maskload_ps(p.add(8), mask8(n - 8))
-            } else {
-                _mm256_setzero_ps()
-            };
-            Avx2(lo, hi)
+            unsafe {
+                let lo = _mm256_maskload_ps(p, mask8(n));
+                let hi = if n > 8 {
+                    _mm256_maskload_ps(p.add(8), mask8(n - 8))
+                } else {
+                    _mm256_setzero_ps()
+                };
+                Avx2(lo, hi)
+            }
         }
         #[inline(always)]
         unsafe fn store(self, p: *mut f32) {
-            _mm256_storeu_ps(p, self.0);
-            _mm256_storeu_ps(p.add(8), self.1);
+            unsafe {
+                _mm256_storeu_ps(p, self.0);
+                _mm256_storeu_ps(p.add(8), self.1);
+            }
         }
         #[inline(always)]
         unsafe fn mul_add(self, a: Self, acc: Self) -> Self {
-            Avx2(
-                _mm256_fmadd_ps(self.0, a.0, acc.0),
-                _mm256_fmadd_ps(self.1, a.1, acc.1),
-            )
+            unsafe {
+                Avx2(
+                    _mm256_fmadd_ps(self.0, a.0, acc.0),
+                    _mm256_fmadd_ps(self.1, a.1, acc.1),
+                )
+            }
         }
         #[inline(always)]
         unsafe fn to_array(self) -> [f32; LANES] {
-            let mut r = [0.0; LANES];
-            self.store(r.as_mut_ptr());
-            r
+            unsafe {
+                let mut r = [0.0; LANES];
+                self.store(r.as_mut_ptr());
+                r
+            }
         }
     }
 
@@ -187,38 +201,42 @@ mod x86 {
     impl V16 for Avx512 {
         #[inline(always)]
         unsafe fn zero() -> Self {
-            Avx512(_mm512_setzero_ps())
+            unsafe { Avx512(_mm512_setzero_ps()) }
         }
         #[inline(always)]
         unsafe fn splat(x: f32) -> Self {
-            Avx512(_mm512_set1_ps(x))
+            unsafe { Avx512(_mm512_set1_ps(x)) }
         }
         #[inline(always)]
         unsafe fn load(p: *const f32) -> Self {
-            Avx512(_mm512_loadu_ps(p))
+            unsafe { Avx512(_mm512_loadu_ps(p)) }
         }
         #[inline(always)]
         unsafe fn load_first(p: *const f32, n: usize) -> Self {
-            let mask: __mmask16 = if n >= LANES {
-                0xffff
-            } else {
-                ((1u32 << n) - 1) as u16
-            };
-            Avx512(_mm512_maskz_loadu_ps(mask, p))
+            unsafe {
+                let mask: __mmask16 = if n >= LANES {
+                    0xffff
+                } else {
+                    ((1u32 << n) - 1) as u16
+                };
+                Avx512(_mm512_maskz_loadu_ps(mask, p))
+            }
         }
         #[inline(always)]
         unsafe fn store(self, p: *mut f32) {
-            _mm512_storeu_ps(p, self.0)
+            unsafe { _mm512_storeu_ps(p, self.0) }
         }
         #[inline(always)]
         unsafe fn mul_add(self, a: Self, acc: Self) -> Self {
-            Avx512(_mm512_fmadd_ps(self.0, a.0, acc.0))
+            unsafe { Avx512(_mm512_fmadd_ps(self.0, a.0, acc.0)) }
         }
         #[inline(always)]
         unsafe fn to_array(self) -> [f32; LANES] {
-            let mut r = [0.0; LANES];
-            self.store(r.as_mut_ptr());
-            r
+            unsafe {
+                let mut r = [0.0; LANES];
+                self.store(r.as_mut_ptr());
+                r
+            }
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 use std::process::Command;
-use wivi_localizer::dataset::*;
+use wivi_dataset::*;
 
 fn dataset(k: usize, photos: usize) -> Dataset {
     let (w, h) = (7u32, 5u32);

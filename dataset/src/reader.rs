@@ -71,7 +71,7 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DatasetEr
         } else {
             "malformed JSON"
         };
-        DatasetError::new(path, format!("line {}", e.line()), format!("{what}: {e}"))
+        DatasetError::new(path, format!("line {}", e.line()), format!("{what}: {e}")).with_source(e)
     })
 }
 
@@ -288,8 +288,9 @@ fn finite_times(file: &Path, field: &str, t: &[f64]) -> Result<(), DatasetError>
 }
 
 fn read_rssi(path: &Path, scans: usize, m: &Manifest) -> Result<RssiMatrix, DatasetError> {
-    let cannot =
-        |e: std::io::Error| DatasetError::new(path, "", format!("cannot read the RSSI file ({e})"));
+    let cannot = |e: std::io::Error| {
+        DatasetError::new(path, "", format!("cannot read the RSSI file ({e})")).with_source(e)
+    };
     // The size is checked before reading, so that a huge file is refused, not loaded.
     let len = fs::metadata(path).map_err(cannot)?.len();
     let k = m.k();
@@ -374,7 +375,9 @@ fn read_photos(path: &PathBuf, spec: ImageSpec, count: usize) -> Result<Photos, 
     }
     check_png_header(path)?;
     let img = image::open(path)
-        .map_err(|e| DatasetError::new(path, "", format!("cannot decode the PNG ({e})")))?
+        .map_err(|e| {
+            DatasetError::new(path, "", format!("cannot decode the PNG ({e})")).with_source(e)
+        })?
         .into_rgb8();
     let (w, h) = img.dimensions();
     if w != spec.width * count as u32 || h != spec.height {
@@ -416,7 +419,9 @@ fn check_png_header(path: &Path) -> Result<(), DatasetError> {
     let mut head = Vec::with_capacity(26);
     fs::File::open(path)
         .and_then(|f| f.take(26).read_to_end(&mut head))
-        .map_err(|e| DatasetError::new(path, "", format!("cannot read the PNG ({e})")))?;
+        .map_err(|e| {
+            DatasetError::new(path, "", format!("cannot read the PNG ({e})")).with_source(e)
+        })?;
     if head.len() < 26 || &head[..8] != SIGNATURE || &head[12..16] != b"IHDR" {
         return Err(DatasetError::new(
             path,

@@ -3,7 +3,7 @@
 
 use std::fs;
 use std::path::Path;
-use wivi_localizer::dataset::*;
+use wivi_dataset::*;
 
 fn manifest(kind: DatasetKind, k: usize, image: bool) -> Manifest {
     Manifest {

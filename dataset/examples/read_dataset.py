@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reads a wivi dataset directory with numpy and Pillow only (localizer/DATASET.md).
+"""Reads a wivi dataset directory with numpy and Pillow only (dataset/DATASET.md).
 
     python3 read_dataset.py DATASET_DIR
 

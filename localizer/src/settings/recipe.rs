@@ -5,6 +5,12 @@
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+/// Depth of the scene the viewpoint perturbation assumes for a whole photo, in metres: the
+/// distance to the walls and furniture that fill most of an indoor view (corridors of
+/// teaching buildings are 2–3 m wide, rooms 6–8 m deep; a view along a corridor shows both
+/// near side walls and its far end).
+pub const VIEW_DEPTH_M: f64 = 3.0;
+
 /// Which training a model gets; each recipe is a preset of the settings below, any of which
 /// can be set on its own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -205,7 +211,7 @@ pub struct PhotoAugment {
     /// Largest displacement of the robot from its surveyed spot, in metres: each sample's
     /// photos are warped as the views from a spot drawn uniformly in a disc of this radius
     /// would look (forward: magnified; sideways: shifted), for a scene at
-    /// [`super::augment::VIEW_DEPTH_M`]. A query is taken anywhere between surveyed
+    /// [`VIEW_DEPTH_M`]. A query is taken anywhere between surveyed
     /// points, the survey's photos only at them. (Absent in a model file: 0.)
     #[serde(default)]
     pub viewpoint_m: f64,

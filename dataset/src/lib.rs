@@ -1,5 +1,9 @@
-//! The dataset format: the contract between whatever records data (wivi's simulator, a real
-//! robot, an importer) and the localizer. `localizer/DATASET.md` is its documentation.
+//! wivi-dataset: the dataset format, the contract between whatever records data (wivi's
+//! simulator, a real robot, an importer) and the localizer; `dataset/DATASET.md` is its
+//! documentation. With it come what every wivi crate needs to read and write files: one
+//! error type ([`FileError`]), atomic writing ([`io`]), paths that stay inside their
+//! directory ([`paths`]), the rules of where a command may write ([`out_dir`]) and the thread
+//! count setting ([`threads`]). It depends on neither the simulator nor the networks.
 //!
 //! A dataset is a directory:
 //! - `manifest.json`: [`Manifest`], written last (its presence marks the dataset complete);
@@ -9,12 +13,16 @@
 
 pub mod align;
 mod error;
+pub mod io;
 mod manifest;
+pub mod out_dir;
+pub mod paths;
 mod reader;
 mod record;
+pub mod threads;
 mod writer;
 
-pub use error::DatasetError;
+pub use error::{DatasetError, FileError};
 pub use manifest::{
     Cell, DatasetKind, Frame, ImageSpec, Manifest, Provenance, DEFAULT_NOT_HEARD, SCHEMA_VERSION,
 };

@@ -1,9 +1,22 @@
-//! Training settings: everything that makes a training run what it is, stored in the model.
+//! Training settings: everything that makes a training run what it is, stored in the model
+//! (`model.json` records them with the calibration each network got). Plain data below both
+//! the model (which records them) and training (which follows them), so that neither
+//! depends on the other's settings: `crate::train` re-exports them.
 
-use super::recipe::{LrSchedule, PhotoAugment, Recipe, Selection, WifiAugment};
+pub mod calibration;
+pub mod recipe;
+
 use crate::features::{floor_dbm_problem, FeatureSettings};
-use crate::model::{MAX_INPUT_SIDE, MIN_INPUT_SIDE};
+use recipe::{LrSchedule, PhotoAugment, Recipe, Selection, WifiAugment};
 use serde::{Deserialize, Serialize};
+
+/// Smallest input side LeNet takes: two conv-5 + pool-2 stages leave one pixel of 16.
+pub const MIN_INPUT_SIDE: usize = 16;
+
+/// Largest input side, in pixels: a sample's WiFi planes then take 16 MB and a batch of 32
+/// about a gigabyte with LeNet's first activations (UJI's 620 BSSIDs, all kept, make 620;
+/// wivi's photos 58).
+pub const MAX_INPUT_SIDE: usize = 1024;
 
 /// RSSI scans per query, M (paper, section "Experiment platform": M = 10).
 pub const DEFAULT_SCANS_PER_QUERY: usize = 10;
@@ -283,12 +296,12 @@ impl TrainSettings {
                 format!("must be a number ≥ 0, is {}", p.viewpoint_m),
             );
         }
-        if p.viewpoint_m > 0.5 * super::augment::VIEW_DEPTH_M {
+        if p.viewpoint_m > 0.5 * recipe::VIEW_DEPTH_M {
             return bad(
                 "viewpoint_m",
                 format!(
                     "must be at most {} m (half the scene depth the warp assumes), is {}",
-                    0.5 * super::augment::VIEW_DEPTH_M,
+                    0.5 * recipe::VIEW_DEPTH_M,
                     p.viewpoint_m
                 ),
             );

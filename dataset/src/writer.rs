@@ -25,8 +25,9 @@ impl DatasetWriter {
     /// (its `records` count is filled in by `finish`). Refuses a directory that holds a
     /// finished dataset or an interrupted write of another manifest.
     pub fn create(dir: &Path, manifest: Manifest) -> Result<DatasetWriter, DatasetError> {
-        let io =
-            |p: &Path, e: std::io::Error| DatasetError::new(p, "", format!("cannot write ({e})"));
+        let io = |p: &Path, e: std::io::Error| {
+            DatasetError::new(p, "", format!("cannot write ({e})")).with_source(e)
+        };
         if dir.join("manifest.json").exists() {
             return Err(DatasetError::new(
                 dir,
@@ -179,8 +180,9 @@ impl DatasetWriter {
 
     /// Writes `records.json`, then `manifest.json`, and removes the write's bookkeeping.
     pub fn finish(mut self) -> Result<(), DatasetError> {
-        let io =
-            |p: &Path, e: std::io::Error| DatasetError::new(p, "", format!("cannot write ({e})"));
+        let io = |p: &Path, e: std::io::Error| {
+            DatasetError::new(p, "", format!("cannot write ({e})")).with_source(e)
+        };
         self.manifest.records = self.entries.len();
         // The completion mark only over a dataset whose every record is there.
         for e in &self.entries {
