@@ -1,0 +1,298 @@
+//! A scenario's `[train]` table read as the localizer's training settings. The simulator
+//! parses the table ([`TrainingSpec`]) without knowing the localizer; this module, which
+//! knows both, checks its names and ranges and turns it into [`TrainSettings`]. Every
+//! command that loads a scenario loads it through [`load_scenario`], so a bad `[train]`
+//! field is refused up front, naming the file and `train.FIELD`, as any other field is.
+
+use std::path::Path;
+use wivi_localizer::features::{Padding, Standardize};
+use wivi_localizer::train::{LrSchedule, Recipe, RecipeOverrides, Selection, TrainSettings};
+use wivi_sim::scenario::{PairCount, Scenario, ScenarioError, Seeds, TestSettings, TrainingSpec};
+
+/// Reads, parses and validates a scenario file, its scene and its `[train]` table.
+pub fn load_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
+    checked(Scenario::load(path)?)
+}
+
+/// Parses and validates scenario TOML (`path` names it and anchors the scene), with its
+/// `[train]` table.
+pub fn parse_scenario(source: &str, path: &Path) -> Result<Scenario, ScenarioError> {
+    checked(Scenario::parse(source, path)?)
+}
+
+fn checked(scenario: Scenario) -> Result<Scenario, ScenarioError> {
+    check(&scenario.file.train)
+        .map_err(|(field, m)| ScenarioError::new(&scenario.path, format!("train.{field}"), m))?;
+    Ok(scenario)
+}
+
+/// The localizer's training settings of an end-to-end run of `scenario`
+/// ([`settings_of`] its `[train]`, `[test]`, survey and seeds).
+pub fn train_settings(scenario: &Scenario) -> TrainSettings {
+    let f = &scenario.file;
+    settings_of(
+        &f.train,
+        &f.test,
+        f.survey.photos_per_point,
+        &scenario.seeds,
+    )
+}
+
+/// A snake_case choice of the localizer's (`per_query`) as its enum, if it names one.
+fn named<T: serde::de::DeserializeOwned>(name: &str) -> Option<T> {
+    toml::Value::String(name.to_string()).try_into().ok()
+}
+
+/// The field that is out of range and why, if any (names relative to `[train]`).
+pub fn check(spec: &TrainingSpec) -> Result<(), (String, String)> {
+    let bad = |f: &str, m: String| Err((f.to_string(), m));
+    if let Some(r) = spec
+        .recipe
+        .as_deref()
+        .filter(|r| Recipe::from_name(r).is_none())
+    {
+        return bad(
+            "recipe",
+            format!("\"{r}\" is not a recipe (recipes: \"robust\", \"paper\")"),
+        );
+    }
+    if let Some(r) = spec
+        .selection
+        .as_deref()
+        .filter(|r| Selection::from_name(r).is_none())
+    {
+        return bad(
+            "selection",
+            format!(
+                "\"{r}\" is not a selection rule (rules: \"val_error\", \"val_loss\", \"last\")"
+            ),
+        );
+    }
+    if let Some(r) = spec
+        .lr_schedule
+        .as_deref()
+        .filter(|r| LrSchedule::from_name(r).is_none())
+    {
+        return bad(
+            "lr_schedule",
+            format!("\"{r}\" is not a schedule (schedules: \"cosine\", \"constant\")"),
+        );
+    }
+    for (field, v, names) in [
+        (
+            "standardize",
+            &spec.standardize,
+            "\"per_query\", \"survey\"",
+        ),
+        (
+            "padding",
+            &spec.padding,
+            "\"zero_rows\", \"zero_before_dft\"",
+        ),
+    ] {
+        let known = match field {
+            "standardize" => v.as_deref().map(|n| named::<Standardize>(n).is_some()),
+            _ => v.as_deref().map(|n| named::<Padding>(n).is_some()),
+        };
+        if known == Some(false) {
+            return bad(
+                field,
+                format!(
+                    "\"{}\" is not a choice (choices: {names})",
+                    v.as_deref().unwrap_or_default()
+                ),
+            );
+        }
+    }
+    if let Some(PairCount::Word(w)) = &spec.pairs_per_point {
+        if w != "all" {
+            return bad(
+                "pairs_per_point",
+                format!("must be a count or \"all\", is \"{w}\""),
+            );
+        }
+    }
+    // Every range as the localizer checks a model's settings; its field names are this
+    // table's, but the photo noise.
+    apply(spec, TrainSettings::default())
+        .check()
+        .map_err(|(f, m)| {
+            let f = if f == "noise" {
+                "photo_noise".into()
+            } else {
+                f
+            };
+            (f, m)
+        })
+}
+
+/// The recipe's settings with this table's fields set on them (M, S, the seed and the
+/// WiFi-only choice are the caller's).
+fn apply(spec: &TrainingSpec, base: TrainSettings) -> TrainSettings {
+    let recipe = spec
+        .recipe
+        .as_deref()
+        .and_then(Recipe::from_name)
+        .unwrap_or(base.recipe);
+    let mut s = TrainSettings {
+        threads: base.threads,
+        ..TrainSettings::for_recipe(recipe)
+    };
+    let set = |dst: &mut usize, v: Option<usize>| {
+        if let Some(v) = v {
+            *dst = v;
+        }
+    };
+    set(&mut s.epochs, spec.epochs);
+    set(&mut s.batch_size, spec.batch_size);
+    set(&mut s.patience, spec.patience);
+    set(&mut s.max_aps, spec.max_aps);
+    match &spec.pairs_per_point {
+        Some(PairCount::Count(n)) => s.pairs_per_point = Some(*n),
+        Some(PairCount::Word(_)) => s.pairs_per_point = None,
+        None => {}
+    }
+    let setf = |dst: &mut f64, v: Option<f64>| {
+        if let Some(v) = v {
+            *dst = v;
+        }
+    };
+    setf(&mut s.learning_rate, spec.learning_rate);
+    setf(&mut s.weight_decay, spec.weight_decay);
+    RecipeOverrides {
+        val_fraction: spec.val_fraction,
+        selection: spec.selection.as_deref().and_then(Selection::from_name),
+        calibrate: spec.calibrate,
+        warmup_epochs: spec.warmup_epochs,
+        lr_schedule: spec.lr_schedule.as_deref().and_then(LrSchedule::from_name),
+        ap_vanish_max: spec.ap_vanish_max,
+        ap_offset_db: spec.ap_offset_db,
+        scan_noise_db: spec.scan_noise_db,
+        missed_reading: spec.missed_reading,
+        exposure_stops: spec.exposure_stops,
+        white_balance_stops: spec.white_balance_stops,
+        contrast: spec.contrast,
+        photo_noise: spec.photo_noise,
+        shift_px: spec.shift_px,
+        occlusion: spec.occlusion,
+        blur_px: spec.blur_px,
+        photo_order_from_deg: spec.photo_order_from_deg,
+        viewpoint_m: spec.viewpoint_m,
+        label_spread_m: spec.label_spread_m,
+    }
+    .apply(&mut s);
+    s.features.floor_dbm = spec.floor_dbm.unwrap_or(s.features.floor_dbm);
+    if let Some(v) = spec.standardize.as_deref().and_then(named) {
+        s.features.standardize = v;
+    }
+    if let Some(v) = spec.padding.as_deref().and_then(named) {
+        s.features.padding = v;
+    }
+    s
+}
+
+/// The localizer's settings: the defaults with this table's fields, M and S of the test
+/// protocol, the training seed; WiFi only when the survey or the test takes no photos.
+pub fn settings_of(
+    spec: &TrainingSpec,
+    test: &TestSettings,
+    photos_per_point: usize,
+    seeds: &Seeds,
+) -> TrainSettings {
+    let mut s = apply(spec, TrainSettings::default());
+    s.seed = seeds.training;
+    s.scans_per_query = test.scans_per_request;
+    if test.photos_per_request > 0 {
+        s.photos_per_query = test.photos_per_request;
+    }
+    s.wifi_only = test.photos_per_request == 0 || photos_per_point == 0;
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wivi_sim::scenario::SeedSpec;
+
+    #[test]
+    fn fields_left_out_keep_the_localizer_defaults_and_m_s_come_from_the_test() {
+        let spec: TrainingSpec = toml::from_str("epochs = 7\npairs_per_point = \"all\"").unwrap();
+        let test = TestSettings {
+            scans_per_request: 12,
+            photos_per_request: 3,
+            ..TestSettings::default()
+        };
+        let seeds = SeedSpec {
+            master: 5,
+            ..SeedSpec::default()
+        }
+        .resolve();
+        let s = settings_of(&spec, &test, 100, &seeds);
+        let d = TrainSettings::default();
+        assert_eq!((s.epochs, s.pairs_per_point), (7, None));
+        assert_eq!((s.batch_size, s.patience), (d.batch_size, d.patience));
+        assert_eq!((s.scans_per_query, s.photos_per_query), (12, 3));
+        assert_eq!(s.seed, seeds.training);
+        assert!(!s.wifi_only);
+        assert!(settings_of(&spec, &test, 0, &seeds).wifi_only);
+    }
+
+    #[test]
+    fn out_of_range_fields_are_named() {
+        let field = |text: &str| {
+            toml::from_str::<TrainingSpec>(text)
+                .map(|spec| check(&spec))
+                .unwrap()
+                .unwrap_err()
+                .0
+        };
+        assert_eq!(field("epochs = 0"), "epochs");
+        assert_eq!(field("pairs_per_point = \"most\""), "pairs_per_point");
+        assert_eq!(field("val_fraction = 1.0"), "val_fraction");
+        assert_eq!(field("learning_rate = 0.0"), "learning_rate");
+        assert_eq!(field("recipe = \"fast\""), "recipe");
+        assert_eq!(field("selection = \"best\""), "selection");
+        assert_eq!(field("lr_schedule = \"step\""), "lr_schedule");
+        assert_eq!(field("ap_vanish_max = -0.1"), "ap_vanish_max");
+        assert_eq!(field("missed_reading = 1.0"), "missed_reading");
+        assert_eq!(field("ap_offset_db = nan"), "ap_offset_db");
+        assert_eq!(field("photo_noise = -1.0"), "photo_noise");
+        assert_eq!(field("shift_px = 20"), "shift_px");
+        assert_eq!(field("learning_rate = nan"), "learning_rate");
+        assert_eq!(field("learning_rate = -1.0"), "learning_rate");
+        assert_eq!(field("weight_decay = nan"), "weight_decay");
+        assert_eq!(field("floor_dbm = 500.0"), "floor_dbm");
+        assert_eq!(field("max_aps = 0"), "max_aps");
+        assert_eq!(field("blur_px = 1e9"), "blur_px");
+        assert_eq!(field("batch_size = 100000"), "batch_size");
+        assert_eq!(field("epochs = 3\nwarmup_epochs = 4"), "warmup_epochs");
+        assert_eq!(
+            field("photo_order_from_deg = 400.0"),
+            "photo_order_from_deg"
+        );
+        assert_eq!(field("label_spread_m = -1.0"), "label_spread_m");
+        assert_eq!(field("standardize = \"global\""), "standardize");
+        assert_eq!(field("padding = \"mirror\""), "padding");
+        assert!(toml::from_str::<TrainingSpec>("epoch = 3").is_err());
+    }
+
+    #[test]
+    fn the_recipe_sets_the_defaults_and_fields_override_them() {
+        let test = TestSettings::default();
+        let seeds = SeedSpec::default().resolve();
+        let robust: TrainingSpec = toml::from_str("").unwrap();
+        let s = settings_of(&robust, &test, 100, &seeds);
+        assert_eq!(s.recipe, Recipe::Robust);
+        assert!(s.calibrate && s.val_fraction > 0.0 && s.wifi_augment.is_active());
+        assert_eq!(s.photo_order_from_deg, -45.0);
+        let paper: TrainingSpec =
+            toml::from_str("recipe = \"paper\"\nap_vanish_max = 0.2").unwrap();
+        let p = settings_of(&paper, &test, 100, &seeds);
+        assert_eq!(p.recipe, Recipe::Paper);
+        assert_eq!((p.val_fraction, p.calibrate), (0.0, false));
+        assert_eq!(p.selection, Selection::Last);
+        assert_eq!(p.wifi_augment.ap_vanish_max, 0.2);
+        assert_eq!(p.photo_order_from_deg, 0.0);
+        assert!(!p.photo_augment.is_active());
+    }
+}
