@@ -1,5 +1,5 @@
-//! Scene TOML text → `Scene::parse` (what `wivi scene check` and every loader call): errors
-//! are fine, a panic is a finding.
+//! Scene TOML text → `Scene::parse`, then `World::checked` on what it accepts (what `wivi
+//! scene check` and every loader call): errors are fine, a panic is a finding.
 #![no_main]
 
 #[path = "../shared/mutate.rs"]

@@ -1,20 +1,24 @@
 //! The scene and scenario fuzz targets' bodies, shared by `fuzz/fuzz_targets/` and
 //! `sim/tests/fuzz_readers.rs` (included with `#[path]`): each feeds bytes to the reader the
-//! CLI uses (`wivi scene check` → [`Scene::parse`], `wivi scenario check` and `wivi run` →
-//! [`Scenario::parse`]) and returns the error's sentence; a panic is the finding.
+//! CLI uses (`wivi scene check` → [`Scene::parse`] then [`World::checked`], `wivi scenario
+//! check` and `wivi run` → [`Scenario::parse`]) and returns the error's sentence; a panic is
+//! the finding.
 #![allow(dead_code)]
 
 use std::path::Path;
 use wivi_sim::scenario::Scenario;
-use wivi_sim::Scene;
+use wivi_sim::{Scene, World};
 
-/// Parses and validates `data` as the scene file `scene.toml`. Bytes that are not UTF-8 are
-/// refused before the parser, as `Scene::load` refuses them.
+/// Parses and validates `data` as the scene file `scene.toml`, then builds its world with
+/// the checks that need it. Bytes that are not UTF-8 are refused before the parser, as
+/// `Scene::load` refuses them.
 pub fn scene(data: &[u8]) -> Result<(), String> {
     let Ok(text) = std::str::from_utf8(data) else {
         return Ok(());
     };
-    Scene::parse(text, Path::new("scene.toml"))
+    let path = Path::new("scene.toml");
+    Scene::parse(text, path)
+        .and_then(|scene| World::checked(&scene, path))
         .map(|_| ())
         .map_err(|e| e.to_string())
 }

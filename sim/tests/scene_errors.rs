@@ -1,8 +1,9 @@
 //! Every bad scene fixture is refused with one sentence naming its file, the field and what is
-//! wrong. Each fixture is `fixtures/two-rooms.toml` with one thing broken.
+//! wrong, by `World::load` (the scene's checks, then its world's). Each fixture is
+//! `fixtures/two-rooms.toml` with one thing broken.
 
 use std::path::{Path, PathBuf};
-use wivi_sim::Scene;
+use wivi_sim::{Scene, World};
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -60,11 +61,34 @@ fn the_fixtures_differ_from_a_scene_that_loads() {
 }
 
 #[test]
+fn the_checks_that_need_the_world_run_where_the_world_is_built() {
+    let path = fixture("survey_point_in_wall");
+    let scene = Scene::load(&path).expect("the scene's own checks pass");
+    let e = World::checked(&scene, &path)
+        .err()
+        .expect("the world's checks refuse it");
+    assert_eq!(e.file, path);
+    assert_eq!(e.field, "survey.points[1]");
+    assert!(
+        e.message.contains("does not fit at [8, 2.9]"),
+        "{}",
+        e.message
+    );
+
+    let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/two-rooms.toml");
+    let (scene, checked) = World::load(&good).unwrap();
+    let built = World::new(&scene);
+    assert_eq!(checked.solids(), built.solids());
+    assert_eq!(checked.materials(), built.materials());
+    assert!(checked.solids().len() > 5);
+}
+
+#[test]
 fn every_bad_fixture_is_refused_naming_the_file_the_field_and_what_is_wrong() {
     let mut failures = Vec::new();
     for &(name, field, message) in CASES {
         let path = fixture(name);
-        match Scene::load(&path) {
+        match World::load(&path) {
             Ok(_) => failures.push(format!("{name}: loaded")),
             Err(e) => {
                 if e.file != path || e.field != field || e.message != message {

@@ -1,11 +1,11 @@
-//! No single-token change to the teaching-building scene makes `Scene::parse` panic: every
-//! mutant either loads or is refused with an error.
+//! No single-token change to the teaching-building scene makes `Scene::parse` or the world's
+//! checks (`World::checked`) panic: every mutant either loads or is refused with an error.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
-use wivi_sim::Scene;
+use wivi_sim::{Scene, SceneError, World};
 
 /// How many mutants one run tries.
 const MUTANTS: usize = 1000;
@@ -127,7 +127,10 @@ fn no_single_token_mutation_of_the_teaching_building_makes_the_loader_panic() {
     let text = std::fs::read_to_string(&path).unwrap();
     let toks = tokens(&text);
     assert_eq!(toks.concat(), text, "the tokenizer must give the text back");
-    assert!(Scene::parse(&text, &path).is_ok());
+    let load = |text: &str| -> Result<World, SceneError> {
+        Scene::parse(text, &path).and_then(|scene| World::checked(&scene, &path))
+    };
+    assert!(load(&text).is_ok());
 
     // The default hook would print every caught panic; count them instead.
     std::panic::set_hook(Box::new(|_| {}));
@@ -135,7 +138,7 @@ fn no_single_token_mutation_of_the_teaching_building_makes_the_loader_panic() {
     let (mut loaded, mut refused, mut panicked) = (0, 0, Vec::new());
     for n in 0..MUTANTS {
         let mutant = mutate(&toks, &mut rng);
-        match catch_unwind(AssertUnwindSafe(|| Scene::parse(&mutant, &path))) {
+        match catch_unwind(AssertUnwindSafe(|| load(&mutant))) {
             Ok(Ok(_)) => loaded += 1,
             Ok(Err(e)) => {
                 refused += 1;

@@ -46,7 +46,7 @@ impl Default for RobotParams {
     fn default() -> Self {
         RobotParams {
             // PAL Robotics, TIAGo datasheet: base diameter 54 cm, max speed 1 m/s.
-            radius_m: crate::scene::ROBOT_RADIUS_M,
+            radius_m: crate::world::ROBOT_RADIUS_M,
             max_speed_m_s: 1.0,
             // PAL Robotics, pmb2_robot (TIAGo's PMB-2 base), mobile_base_controller.yaml:
             // linear max_acceleration 1.0 m/s², angular max_velocity and max_acceleration 120°/s

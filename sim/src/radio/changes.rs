@@ -482,11 +482,14 @@ fn fresh_bssid(key: u64, taken: &mut HashSet<String>) -> String {
     }
 }
 
-/// Runs the scene's validation on a changed scene: the message of the first problem.
+/// Runs the scene's validation, with the checks that need its world, on a changed scene:
+/// the message of the first problem.
 fn revalidate(scene: &Scene) -> Result<(), String> {
     let text =
         toml::to_string(scene).map_err(|e| format!("the changed scene cannot be written ({e})"))?;
-    Scene::parse(&text, Path::new("<changed scene>"))
+    let path = Path::new("<changed scene>");
+    Scene::parse(&text, path)
+        .and_then(|parsed| World::checked(&parsed, path))
         .map(|_| ())
         .map_err(|e| {
             if e.field.is_empty() {

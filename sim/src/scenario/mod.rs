@@ -19,6 +19,7 @@ pub use training::{PairCount, TrainingSpec};
 
 use crate::agent::{Place, RobotParams};
 use crate::scene::{Scene, SurveyPoint};
+use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -95,6 +96,8 @@ impl Scenario {
             .map_err(|m| err("scene", format!("{}: {m}", scene_path.display())))?;
         let scene =
             Scene::parse(&scene_source, &scene_path).map_err(|e| err("scene", e.to_string()))?;
+        // The checks that need the scene's world; each day builds its own (`day_scene`).
+        World::checked(&scene, &scene_path).map_err(|e| err("scene", e.to_string()))?;
         let scenario = Scenario {
             seeds: file.seeds.resolve(),
             file,

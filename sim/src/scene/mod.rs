@@ -1,4 +1,7 @@
-//! The scene: one building floor as data (TOML through serde), and its validation.
+//! The scene: one building floor as data (TOML through serde), and the validation of what
+//! needs no geometry built (references, ranges, the layout's rules). What needs the world
+//! built (the robot fits at every survey point, every AP hangs free) is checked where the
+//! world is built: [`crate::World::checked`].
 //!
 //! Coordinates: x east, y north, z up, metres, origin at the floor's south-west corner;
 //! angles counter-clockwise from +x. `scenes/README.md` documents every field.
@@ -12,7 +15,6 @@ mod room;
 mod survey;
 mod validate;
 mod validate_layout;
-mod validate_world;
 mod wall;
 
 pub use access_point::{AccessPoint, Band, Bssid, LogicalAp};
@@ -22,7 +24,6 @@ pub use material::{parse_hex_color, Appearance, Material, RadioLoss, Texture};
 pub use room::{Poster, Room, RoomKind};
 pub use survey::{grid_axis, SurveyArea, SurveyPoint, SurveySpec};
 pub use validate_layout::furniture_placement_problem;
-pub use validate_world::ROBOT_RADIUS_M;
 pub use wall::{Door, DoorState, Wall, Window};
 
 use crate::geometry::{bounds, point_in_polygon};
@@ -87,19 +88,20 @@ fn default_ceiling_height() -> f32 {
 }
 
 impl Scene {
-    /// Reads, parses and validates a scene file.
+    /// Reads, parses and validates a scene file (all but the checks that need the world:
+    /// [`crate::World::checked`], or [`crate::World::load`] for both at once).
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let text = wivi_localizer::io::read_text(path, MAX_FILE_BYTES)
             .map_err(|m| SceneError::new(path, "", m))?;
         Scene::parse(&text, path)
     }
 
-    /// Parses and validates scene TOML; `path` names the source in errors.
+    /// Parses and validates scene TOML; `path` names the source in errors. The checks that
+    /// need the world built are [`crate::World::checked`]'s.
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let scene: Scene = toml::from_str(text).map_err(|e| toml_error(path, text, &e))?;
         validate::validate(&scene, path)?;
         validate_layout::validate_layout(&scene, path)?;
-        validate_world::validate_world(&scene, path)?;
         Ok(scene)
     }
 

@@ -30,6 +30,7 @@
 //! test goes through rapier's query pipeline. The building is static: do not remove its
 //! colliders (the solid table refers to them); a changed scene makes a new `World`.
 
+mod checks;
 mod flat_bvh;
 mod solid;
 
@@ -37,7 +38,7 @@ pub use solid::{Element, Solid, SolidShape};
 
 use crate::geometry::point_in_polygon;
 use crate::scene::layout::{wall_blocks, Part};
-use crate::scene::{Material, Scene, Shape};
+use crate::scene::{Furniture, Material, Scene, SceneError, Shape};
 use flat_bvh::{segment_hits_box, FlatBvh};
 use parry3d::bounding_volume::Aabb;
 use parry3d::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
@@ -46,7 +47,11 @@ use rapier3d::prelude::{
     RigidBodyHandle, Vector,
 };
 use std::f32::consts::FRAC_PI_2;
+use std::path::Path;
 
+/// Radius of the robot's footprint, in metres: the TIAGo base is 0.54 m across (PAL
+/// Robotics, TIAGo datasheet).
+pub const ROBOT_RADIUS_M: f32 = 0.27;
 /// Height of the robot's body for footprint tests, in metres (TIAGo with its torso lowered
 /// is 1.10 m tall: PAL Robotics, TIAGo datasheet).
 pub const ROBOT_BODY_HEIGHT_M: f32 = 1.10;
@@ -98,134 +103,19 @@ pub struct World {
 
 impl World {
     /// Builds the world of a validated scene: every wall block, door leaf, glazing and copy of
-    /// a piece of furniture becomes a static collider.
+    /// a piece of furniture becomes a static collider. Checks nothing: the world of a scene
+    /// read from a file is built by [`World::checked`].
     pub fn new(scene: &Scene) -> World {
         let materials: Vec<(String, Material)> = scene
             .materials
             .iter()
             .map(|(k, m)| (k.clone(), m.clone()))
             .collect();
-        let material_index = |key: &str| materials.iter().position(|(k, _)| k == key);
-        let mut solids = Vec::new();
-        for block in wall_blocks(scene) {
-            let Some(material) = material_index(&block.material) else {
-                continue;
-            };
-            let (dx, dy) = (block.b[0] - block.a[0], block.b[1] - block.a[1]);
-            let len = (dx * dx + dy * dy).sqrt();
-            if len.is_nan() || len <= 0.0 {
-                continue;
-            }
-            solids.push(Solid {
-                element: Element::Block(block.part),
-                material,
-                thickness_m: block.thickness_m,
-                shape: SolidShape::Box {
-                    centre_m: [
-                        0.5 * (block.a[0] + block.b[0]),
-                        0.5 * (block.a[1] + block.b[1]),
-                        0.5 * (block.z0_m + block.z1_m),
-                    ],
-                    half_m: [
-                        0.5 * len,
-                        0.5 * block.thickness_m,
-                        0.5 * (block.z1_m - block.z0_m),
-                    ],
-                    cos_yaw: dx / len,
-                    sin_yaw: dy / len,
-                },
-            });
-        }
-        for (fi, f) in scene.furniture.iter().enumerate() {
-            let (Some(geometry), Some(material)) = (f.geometry(), material_index(&f.material))
-            else {
-                continue;
-            };
-            let yaw = f.yaw_deg.to_radians();
-            for (copy, c) in f.centres().into_iter().enumerate() {
-                let (shape, thickness_m) = match geometry {
-                    Shape::Box { size_m } => (
-                        SolidShape::Box {
-                            centre_m: [c[0], c[1], f.elevation_m + 0.5 * size_m[2]],
-                            half_m: [0.5 * size_m[0], 0.5 * size_m[1], 0.5 * size_m[2]],
-                            cos_yaw: yaw.cos(),
-                            sin_yaw: yaw.sin(),
-                        },
-                        size_m[0].min(size_m[1]),
-                    ),
-                    Shape::Cylinder { radius_m, height_m } => (
-                        SolidShape::Cylinder {
-                            centre_m: c,
-                            radius_m,
-                            z0_m: f.elevation_m,
-                            z1_m: f.elevation_m + height_m,
-                        },
-                        2.0 * radius_m,
-                    ),
-                };
-                solids.push(Solid {
-                    element: Element::Furniture {
-                        furniture: fi,
-                        copy,
-                    },
-                    material,
-                    thickness_m,
-                    shape,
-                });
-            }
-        }
-
-        let mut physics = PhysicsWorld::new();
-        physics.gravity = Vector::new(0.0, 0.0, -9.81);
-        let building = physics.insert_body(RigidBodyBuilder::fixed());
-        let mut colliders = Vec::with_capacity(solids.len());
-        for (i, s) in solids.iter().enumerate() {
-            let builder = match s.shape {
-                SolidShape::Box {
-                    centre_m: c,
-                    half_m: h,
-                    cos_yaw,
-                    sin_yaw,
-                } => ColliderBuilder::cuboid(h[0], h[1], h[2]).position(Pose::new(
-                    Vector::new(c[0], c[1], c[2]),
-                    Vector::new(0.0, 0.0, sin_yaw.atan2(cos_yaw)),
-                )),
-                SolidShape::Cylinder {
-                    centre_m: c,
-                    radius_m,
-                    z0_m,
-                    z1_m,
-                } => ColliderBuilder::cylinder(0.5 * (z1_m - z0_m), radius_m).position(Pose::new(
-                    Vector::new(c[0], c[1], 0.5 * (z0_m + z1_m)),
-                    Vector::new(FRAC_PI_2, 0.0, 0.0),
-                )),
-            };
-            colliders.push(physics.insert_collider(builder.user_data(i as u128), Some(building)));
-        }
-        // One collision pass fills the broad phase's BVH, which every query below walks.
-        physics.detect_collisions(&(), &());
-
-        let mut solid_of_leaf = Vec::new();
-        for (i, h) in colliders.iter().enumerate() {
-            let leaf = h.into_raw_parts().0 as usize;
-            if solid_of_leaf.len() <= leaf {
-                solid_of_leaf.resize(leaf + 1, u32::MAX);
-            }
-            solid_of_leaf[leaf] = i as u32;
-        }
-        let solid_bvh = Bvh::from_iter(
-            BvhBuildStrategy::Binned,
-            solids.iter().enumerate().map(|(i, s)| {
-                let (lo, hi) = s.shape.aabb();
-                (
-                    i,
-                    Aabb::new(
-                        Vector::new(lo[0], lo[1], lo[2]),
-                        Vector::new(hi[0], hi[1], hi[2]),
-                    ),
-                )
-            }),
-        );
+        let mut solids = wall_solids(scene, &materials);
+        solids.extend(furniture_solids(scene, &materials));
+        let (physics, building, colliders) = static_colliders(&solids);
+        let solid_of_leaf = leaf_table(&colliders);
+        let solid_bvh = solid_bvh(&solids);
         let flat_bvh = FlatBvh::from_parry(&solid_bvh);
         World {
             physics,
@@ -239,6 +129,24 @@ impl World {
             outline: scene.outline.clone(),
             bounds: scene.bounds(),
         }
+    }
+
+    /// Builds the world of `scene`, read from `path` and accepted by [`Scene::parse`], and
+    /// checks what only the world can tell: the robot fits at every survey point, no two
+    /// points are one place, every AP hangs free of walls and furniture. The first problem is
+    /// one sentence naming `path` and the field.
+    pub fn checked(scene: &Scene, path: &Path) -> Result<World, SceneError> {
+        let world = World::new(scene);
+        checks::check_scene(&world, scene, path)?;
+        Ok(world)
+    }
+
+    /// Reads a scene file and builds its world, with every check of [`Scene::load`] and
+    /// [`World::checked`].
+    pub fn load(path: &Path) -> Result<(Scene, World), SceneError> {
+        let scene = Scene::load(path)?;
+        let world = World::checked(&scene, path)?;
+        Ok((scene, world))
     }
 
     /// The material table, in the scene's (alphabetical) order: index = [`Crossing::material`].
@@ -427,6 +335,169 @@ impl World {
         }
         None
     }
+}
+
+/// The index of material `key` in the world's material table.
+fn material_index(materials: &[(String, Material)], key: &str) -> Option<usize> {
+    materials.iter().position(|(k, _)| k == key)
+}
+
+/// The solids of the wall blocks (walls, door leaves, glazing), in `layout::wall_blocks`
+/// order; a block of unknown material or of no length is left out.
+fn wall_solids(scene: &Scene, materials: &[(String, Material)]) -> Vec<Solid> {
+    let mut solids = Vec::new();
+    for block in wall_blocks(scene) {
+        let Some(material) = material_index(materials, &block.material) else {
+            continue;
+        };
+        let (dx, dy) = (block.b[0] - block.a[0], block.b[1] - block.a[1]);
+        let len = (dx * dx + dy * dy).sqrt();
+        if len.is_nan() || len <= 0.0 {
+            continue;
+        }
+        solids.push(Solid {
+            element: Element::Block(block.part),
+            material,
+            thickness_m: block.thickness_m,
+            shape: SolidShape::Box {
+                centre_m: [
+                    0.5 * (block.a[0] + block.b[0]),
+                    0.5 * (block.a[1] + block.b[1]),
+                    0.5 * (block.z0_m + block.z1_m),
+                ],
+                half_m: [
+                    0.5 * len,
+                    0.5 * block.thickness_m,
+                    0.5 * (block.z1_m - block.z0_m),
+                ],
+                cos_yaw: dx / len,
+                sin_yaw: dy / len,
+            },
+        });
+    }
+    solids
+}
+
+/// The solids of the furniture, entry by entry, copy by copy.
+fn furniture_solids(scene: &Scene, materials: &[(String, Material)]) -> Vec<Solid> {
+    let mut solids = Vec::new();
+    for (fi, f) in scene.furniture.iter().enumerate() {
+        let (Some(geometry), Some(material)) =
+            (f.geometry(), material_index(materials, &f.material))
+        else {
+            continue;
+        };
+        for (copy, c) in f.centres().into_iter().enumerate() {
+            let (shape, thickness_m) = piece_shape(f, geometry, c);
+            solids.push(Solid {
+                element: Element::Furniture {
+                    furniture: fi,
+                    copy,
+                },
+                material,
+                thickness_m,
+                shape,
+            });
+        }
+    }
+    solids
+}
+
+/// The shape of one copy of piece `f` centred at `c`, and its thickness in metres (the
+/// box's smaller side, the cylinder's diameter).
+fn piece_shape(f: &Furniture, geometry: Shape, c: [f32; 2]) -> (SolidShape, f32) {
+    let yaw = f.yaw_deg.to_radians();
+    match geometry {
+        Shape::Box { size_m } => (
+            SolidShape::Box {
+                centre_m: [c[0], c[1], f.elevation_m + 0.5 * size_m[2]],
+                half_m: [0.5 * size_m[0], 0.5 * size_m[1], 0.5 * size_m[2]],
+                cos_yaw: yaw.cos(),
+                sin_yaw: yaw.sin(),
+            },
+            size_m[0].min(size_m[1]),
+        ),
+        Shape::Cylinder { radius_m, height_m } => (
+            SolidShape::Cylinder {
+                centre_m: c,
+                radius_m,
+                z0_m: f.elevation_m,
+                z1_m: f.elevation_m + height_m,
+            },
+            2.0 * radius_m,
+        ),
+    }
+}
+
+/// A rapier world (z up) with `solids` as colliders of one fixed body, solid `i`'s collider
+/// carrying `i` as user data, after one collision pass (which fills the broad phase's BVH
+/// that every query walks).
+fn static_colliders(solids: &[Solid]) -> (PhysicsWorld, RigidBodyHandle, Vec<ColliderHandle>) {
+    let mut physics = PhysicsWorld::new();
+    physics.gravity = Vector::new(0.0, 0.0, -9.81);
+    let building = physics.insert_body(RigidBodyBuilder::fixed());
+    let mut colliders = Vec::with_capacity(solids.len());
+    for (i, s) in solids.iter().enumerate() {
+        let builder = collider_of(&s.shape);
+        colliders.push(physics.insert_collider(builder.user_data(i as u128), Some(building)));
+    }
+    physics.detect_collisions(&(), &());
+    (physics, building, colliders)
+}
+
+/// The rapier collider of a solid's shape, placed in the world (parry's cylinders stand along
+/// y: turned upright about x).
+fn collider_of(shape: &SolidShape) -> ColliderBuilder {
+    match *shape {
+        SolidShape::Box {
+            centre_m: c,
+            half_m: h,
+            cos_yaw,
+            sin_yaw,
+        } => ColliderBuilder::cuboid(h[0], h[1], h[2]).position(Pose::new(
+            Vector::new(c[0], c[1], c[2]),
+            Vector::new(0.0, 0.0, sin_yaw.atan2(cos_yaw)),
+        )),
+        SolidShape::Cylinder {
+            centre_m: c,
+            radius_m,
+            z0_m,
+            z1_m,
+        } => ColliderBuilder::cylinder(0.5 * (z1_m - z0_m), radius_m).position(Pose::new(
+            Vector::new(c[0], c[1], 0.5 * (z0_m + z1_m)),
+            Vector::new(FRAC_PI_2, 0.0, 0.0),
+        )),
+    }
+}
+
+/// Collider index → solid index (`u32::MAX` for a collider that is no solid's).
+fn leaf_table(colliders: &[ColliderHandle]) -> Vec<u32> {
+    let mut solid_of_leaf = Vec::new();
+    for (i, h) in colliders.iter().enumerate() {
+        let leaf = h.into_raw_parts().0 as usize;
+        if solid_of_leaf.len() <= leaf {
+            solid_of_leaf.resize(leaf + 1, u32::MAX);
+        }
+        solid_of_leaf[leaf] = i as u32;
+    }
+    solid_of_leaf
+}
+
+/// A parry BVH over the solids' exact bounds (leaf = solid index), binned SAH.
+fn solid_bvh(solids: &[Solid]) -> Bvh {
+    Bvh::from_iter(
+        BvhBuildStrategy::Binned,
+        solids.iter().enumerate().map(|(i, s)| {
+            let (lo, hi) = s.shape.aabb();
+            (
+                i,
+                Aabb::new(
+                    Vector::new(lo[0], lo[1], lo[2]),
+                    Vector::new(hi[0], hi[1], hi[2]),
+                ),
+            )
+        }),
+    )
 }
 
 /// A person's name for a solid of `scene`: `walls[3] ("W-north")`, `the leaf of doors[2]`,

@@ -5,7 +5,7 @@ use anyhow::{bail, Result};
 use clap::Subcommand;
 use std::path::PathBuf;
 use std::time::Duration;
-use wivi_sim::{Scene, World};
+use wivi_sim::World;
 
 /// Benchmark subcommands.
 #[derive(Subcommand)]
@@ -53,8 +53,7 @@ pub fn run(cmd: BenchCmd) -> Result<()> {
             if !(seconds.is_finite() && (0.0..=3600.0).contains(&seconds)) {
                 bail!("--seconds must be between 0 and 3600, is {seconds}");
             }
-            let s = Scene::load(&scene)?;
-            let world = World::new(&s);
+            let (s, world) = World::load(&scene)?;
             let segments = bench::world::sweep_segments(&s);
             let r =
                 bench::world::run(&world, &segments, threads, Duration::from_secs_f64(seconds))?;

@@ -6,7 +6,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
 use wivi_sim::radio::{Person, RadioSeeds, RadioSim, WifiCard};
-use wivi_sim::{Scene, World};
+use wivi_sim::World;
 
 /// Arguments of `wivi bench radio`.
 #[derive(Debug, Args)]
@@ -33,12 +33,11 @@ pub fn run(a: BenchRadioArgs) -> Result<()> {
     if a.people > 1000 {
         bail!("--people must be at most 1000, is {}", a.people);
     }
-    let scene = Scene::load(&a.scene)?;
+    let (scene, world) = World::load(&a.scene)?;
     let points = scene.survey_points();
     if points.is_empty() {
         bail!("{} has no survey points to scan at", a.scene.display());
     }
-    let world = World::new(&scene);
     let card = WifiCard::default();
     let sim = RadioSim::new(&scene, &world, &card, RadioSeeds::default(), 0)?;
     let k = sim.logical_aps().len();

@@ -6,7 +6,7 @@ use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
 use wivi_sim::camera::{Camera, CameraParams, Conditions, View};
-use wivi_sim::Scene;
+use wivi_sim::World;
 
 /// Arguments of `wivi bench render`.
 #[derive(Debug, Args)]
@@ -34,7 +34,8 @@ pub struct BenchRenderArgs {
 
 /// Runs the benchmark and prints its figures.
 pub fn run(a: BenchRenderArgs) -> Result<()> {
-    let scene = Scene::load(&a.scene)?;
+    // The camera needs no world: it is built for its checks alone.
+    let (scene, _) = World::load(&a.scene)?;
     let points = scene.survey_points();
     if points.is_empty() {
         bail!("{} has no survey points to render from", a.scene.display());

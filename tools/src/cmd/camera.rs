@@ -7,7 +7,7 @@ use clap::{Args, Subcommand};
 use std::path::PathBuf;
 use wivi_localizer::io::write_atomic;
 use wivi_sim::camera::Camera;
-use wivi_sim::Scene;
+use wivi_sim::World;
 
 /// Camera subcommands.
 #[derive(Subcommand)]
@@ -66,7 +66,8 @@ fn aliasing(a: AliasingArgs) -> Result<()> {
             a.far_m
         );
     }
-    let scene = Scene::load(&a.scene)?;
+    // The camera needs no world: it is built for its checks alone.
+    let (scene, _) = World::load(&a.scene)?;
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create the directory {}", a.out.display()))?;
     let settings = AliasingSettings {

@@ -87,8 +87,8 @@ pub fn run(cmd: RadioCmd) -> Result<()> {
             px_per_m,
             sim,
         } => {
-            let s = Scene::load(&scene)?;
-            let (lo, hi) = map(&s, &sim, ap, cell_m, px_per_m, &out)
+            let (s, world) = World::load(&scene)?;
+            let (lo, hi) = map(&s, &world, &sim, ap, cell_m, px_per_m, &out)
                 .with_context(|| format!("{}", scene.display()))?;
             println!(
                 "{}: mean RSSI of logical AP {ap} from {lo:.1} to {hi:.1} dBm, map written to {}",
@@ -101,8 +101,7 @@ pub fn run(cmd: RadioCmd) -> Result<()> {
             if !(2..=100_000).contains(&scans) {
                 bail!("--scans must be between 2 and 100000, is {scans}");
             }
-            let s = Scene::load(&scene)?;
-            let world = World::new(&s);
+            let (s, world) = World::load(&scene)?;
             let radio = sim.build(&s, &world)?;
             let points: Vec<[f32; 2]> = s.survey_points().iter().map(|p| p.at).collect();
             let t0 = sim.day as f64 * 86_400.0 + 9.0 * 3600.0;
@@ -181,9 +180,11 @@ fn cells(scene: &Scene, cell_m: f32) -> Vec<[f32; 2]> {
     out
 }
 
-/// Draws the mean RSSI of logical AP `ap` into `out`: the lowest and highest mean, in dBm.
+/// Draws the mean RSSI of logical AP `ap` of `scene` (its world `world`) into `out`: the
+/// lowest and highest mean, in dBm.
 pub fn map(
     scene: &Scene,
+    world: &World,
     sim: &SimArgs,
     ap: usize,
     cell_m: f32,
@@ -203,15 +204,14 @@ pub fn map(
             logical.len().saturating_sub(1)
         );
     };
-    let world = World::new(scene);
-    let radio = sim.build(scene, &world)?;
+    let radio = sim.build(scene, world)?;
     let h = radio.card().antenna_height_m;
     let sensitivity = radio.card().sensitivity_dbm;
     let mut crossings = Vec::new();
     let grid: Vec<([f32; 2], f32)> = cells(scene, cell_m)
         .into_iter()
         .map(|p| {
-            let l = radio.link(&world, [p[0], p[1], h], ap, &mut crossings);
+            let l = radio.link(world, [p[0], p[1], h], ap, &mut crossings);
             (p, l.mean_dbm)
         })
         .collect();
@@ -231,7 +231,7 @@ pub fn map(
         ),
         ..FloorStyle::default()
     };
-    let plan = FloorPlan::new(scene, &world, style);
+    let plan = FloorPlan::new(scene, world, style);
     let half = 0.5 * cell_m;
     render_png(out, plan.size_px(), |canvas| {
         plan.with_chart(canvas, |chart, legend| {

@@ -9,7 +9,7 @@ use wivi_sim::camera::{
     contact_sheet, sheet_views, BackendChoice, Camera, CameraParams, Conditions, ControlMode,
     ExposureParams, FilterSide, Light, RgbImage, View,
 };
-use wivi_sim::Scene;
+use wivi_sim::World;
 
 /// Light condition on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -193,7 +193,8 @@ pub fn read_conditions(path: &Path) -> Result<Conditions> {
 
 /// Runs `wivi render`.
 pub fn run(a: RenderArgs) -> Result<()> {
-    let scene = Scene::load(&a.scene)?;
+    // The camera needs no world: it is built for its checks alone.
+    let (scene, _) = World::load(&a.scene)?;
     let mut conditions = match &a.conditions {
         Some(p) => read_conditions(p)?,
         None => Conditions::default(),

@@ -34,7 +34,8 @@ pub enum SceneCmd {
 pub fn run(cmd: SceneCmd) -> Result<()> {
     match cmd {
         SceneCmd::Check { file } => {
-            let scene = Scene::load(&file)?;
+            // The world is built for its checks (the robot fits, the APs hang free).
+            let (scene, _) = World::load(&file)?;
             println!("{}", summary(&file, &scene));
             Ok(())
         }
@@ -43,8 +44,8 @@ pub fn run(cmd: SceneCmd) -> Result<()> {
             out,
             px_per_m,
         } => {
-            let scene = Scene::load(&file)?;
-            map(&scene, &out, px_per_m)?;
+            let (scene, world) = World::load(&file)?;
+            map(&scene, &world, &out, px_per_m)?;
             println!("{}: map written to {}", file.display(), out.display());
             Ok(())
         }
@@ -117,12 +118,11 @@ fn plural(kind: &str, n: usize) -> String {
 /// Largest map drawn, in pixels (about 300 MB of RGB in memory).
 const MAX_MAP_PIXELS: u64 = 100_000_000;
 
-/// Draws the map of `scene` into `out`.
-pub fn map(scene: &Scene, out: &Path, px_per_m: f32) -> Result<()> {
+/// Draws the map of `scene` (its world `world`) into `out`.
+pub fn map(scene: &Scene, world: &World, out: &Path, px_per_m: f32) -> Result<()> {
     if !(px_per_m.is_finite() && (2.0..=200.0).contains(&px_per_m)) {
         anyhow::bail!("--px-per-m must be between 2 and 200, is {px_per_m}");
     }
-    let world = World::new(scene);
     let points = scene.survey_points();
     let style = FloorStyle {
         px_per_m,
@@ -136,7 +136,7 @@ pub fn map(scene: &Scene, out: &Path, px_per_m: f32) -> Result<()> {
         ),
         ..FloorStyle::default()
     };
-    let plan = FloorPlan::new(scene, &world, style);
+    let plan = FloorPlan::new(scene, world, style);
     let (w, h) = plan.size_px();
     if w as u64 * h as u64 > MAX_MAP_PIXELS {
         anyhow::bail!(

@@ -21,7 +21,7 @@ use wivi_localizer::metrics::Point;
 use wivi_localizer::model::ModelConfig;
 use wivi_sim::scenario::{ScenarioFile, Seeds};
 use wivi_sim::survey::{SCENARIO_COPY, SCENE_COPY};
-use wivi_sim::Scene;
+use wivi_sim::{Scene, World};
 
 /// One method's estimate at the query shown.
 #[derive(Debug, Clone, PartialEq)]
@@ -330,6 +330,7 @@ fn day_scene(dir: &Path, day: &str) -> Result<(Scene, String)> {
     };
     let (path, text) = read(SCENE_COPY)?;
     let scene = Scene::parse(&text, &path)?;
+    World::checked(&scene, &path)?;
     let (path, text) = read(SCENARIO_COPY)?;
     let file: ScenarioFile = toml::from_str(&text).map_err(|e| {
         anyhow!(

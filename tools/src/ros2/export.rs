@@ -259,7 +259,8 @@ fn floor_plan_walls(scene: &Path) -> Result<Vec<[f64; 4]>, Failure> {
     if !scene.exists() {
         return Ok(Vec::new());
     }
-    let s = wivi_sim::scene::Scene::load(scene).map_err(|e| Failure::Input(e.into()))?;
+    // Checked as every loader checks a scene, its world's checks included.
+    let (s, _) = wivi_sim::World::load(scene).map_err(|e| Failure::Input(e.into()))?;
     Ok(s.walls
         .iter()
         .flat_map(|w| w.segments())

@@ -1,21 +1,25 @@
-//! Checks of a scene that need its geometry built: where the robot must fit, where the APs
-//! hang. Runs after `validate`, on a scene whose fields are all in range.
+//! Checks of a scene that need its world built: where the robot must fit, where the APs
+//! hang. Run by [`World::checked`] on a scene that `Scene::parse` accepted (every field in
+//! range), on the world that is then kept.
 
-use super::{grid_axis, Scene, SceneError};
+use super::{describe, World, ROBOT_RADIUS_M};
 use crate::geometry::{bounds, distance, point_in_polygon};
-use crate::world::{describe, World};
+use crate::scene::{grid_axis, Scene, SceneError};
 use std::path::Path;
 
-/// Radius of the robot's footprint, in metres: the TIAGo base is 0.54 m across (PAL
-/// Robotics, TIAGo datasheet).
-pub const ROBOT_RADIUS_M: f32 = 0.27;
 /// Closest two survey points may be, in metres: closer, they would be one cell twice.
 const MIN_SURVEY_SPACING_M: f32 = 0.05;
 
-/// Validates what needs the world: every survey point leaves room for the robot; every AP
-/// hangs in the air, not inside a wall. Builds the world once.
-pub(super) fn validate_world(scene: &Scene, path: &Path) -> Result<(), SceneError> {
-    let world = World::new(scene);
+/// Validates what needs the world: every survey point leaves room for the robot (and is
+/// not another's place); every AP hangs in the air, not inside a wall.
+pub(super) fn check_scene(world: &World, scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    survey_points_fit(world, scene, path)?;
+    aps_hang_free(world, scene, path)
+}
+
+/// Every survey point, listed or on an area's grid, leaves room for the robot and is no other
+/// point's place; every area's grid has a point, inside the outline.
+fn survey_points_fit(world: &World, scene: &Scene, path: &Path) -> Result<(), SceneError> {
     let hits = |p: [f32; 2]| -> Option<String> {
         let hit = world.footprint_hits(p, ROBOT_RADIUS_M);
         let first = *hit.first()?;
@@ -100,7 +104,11 @@ pub(super) fn validate_world(scene: &Scene, path: &Path) -> Result<(), SceneErro
             ));
         }
     }
+    Ok(())
+}
 
+/// Every AP hangs in the air, inside no wall, glazing, door leaf or piece of furniture.
+fn aps_hang_free(world: &World, scene: &Scene, path: &Path) -> Result<(), SceneError> {
     for (i, ap) in scene.access_points.iter().enumerate() {
         let at = [ap.at[0], ap.at[1], ap.height_m];
         // A vertical probe of 2 cm through the antenna: inside a solid, it crosses it.
