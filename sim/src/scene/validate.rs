@@ -17,10 +17,30 @@ const MIN_SURVEY_SPACING_M: f32 = 0.1;
 /// Most grid points one survey area may make.
 const MAX_AREA_POINTS: f32 = 100_000.0;
 
-/// Validates `scene`, naming `path` and the field in the first problem found.
+/// Validates `scene`, naming `path` and the field in the first problem found. The checks run
+/// type by type, always in this order (outline, materials, walls, doors, windows, rooms,
+/// posters, furniture, APs, survey), so a scene with several problems is always refused for
+/// the same one.
 pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
-    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
+    outline(scene, path)?;
+    materials(scene, path)?;
+    if let Some(c) = &scene.ceiling {
+        known_material(scene, path, "ceiling".into(), c)?;
+    }
+    walls(scene, path)?;
+    doors(scene, path)?;
+    windows(scene, path)?;
+    rooms(scene, path)?;
+    posters(scene, path)?;
+    furniture(scene, path)?;
+    access_points(scene, path)?;
+    survey(scene, path)
+}
 
+/// The floor outline (a simple polygon enclosing some area), the ceiling height and the
+/// radio settings.
+fn outline(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     if scene.outline.len() < 3 {
         return err(
             "outline".into(),
@@ -36,7 +56,12 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
     if let Err(e) = scene.radio.check() {
         return err(format!("radio.{}", e.field), e.message);
     }
+    Ok(())
+}
 
+/// Every material's radio losses and appearance.
+fn materials(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     for (name, m) in &scene.materials {
         let field = format!("materials.{name}");
         for (band, v) in [
@@ -65,21 +90,25 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
             m.appearance.pattern_m,
         )?;
     }
-    let material = |field: String, key: &str| -> Result<(), SceneError> {
-        if scene.materials.contains_key(key) {
-            Ok(())
-        } else {
-            Err(SceneError::new(
-                path,
-                field,
-                format!("unknown material \"{key}\""),
-            ))
-        }
-    };
-    if let Some(c) = &scene.ceiling {
-        material("ceiling".into(), c)?;
-    }
+    Ok(())
+}
 
+/// `key` names a material of the scene's table, or an error naming `field`.
+fn known_material(scene: &Scene, path: &Path, field: String, key: &str) -> Result<(), SceneError> {
+    if scene.materials.contains_key(key) {
+        Ok(())
+    } else {
+        Err(SceneError::new(
+            path,
+            field,
+            format!("unknown material \"{key}\""),
+        ))
+    }
+}
+
+/// Every wall: its points (no segment of zero length), thickness, height and material.
+fn walls(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     for (i, w) in scene.walls.iter().enumerate() {
         let field = item("walls", i, w.id.as_deref());
         if w.points.len() < 2 {
@@ -111,17 +140,27 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
                 );
             }
         }
-        material(format!("{field}.material"), &w.material)?;
+        known_material(scene, path, format!("{field}.material"), &w.material)?;
     }
+    Ok(())
+}
 
+/// Every door: on a wall long enough for it, its size and its leaf's material.
+fn doors(scene: &Scene, path: &Path) -> Result<(), SceneError> {
     for (i, d) in scene.doors.iter().enumerate() {
         let field = item("doors", i, d.id.as_deref());
         check_points(path, &format!("{field}.at"), &[d.at])?;
         positive(path, &format!("{field}.width_m"), d.width_m)?;
         positive(path, &format!("{field}.height_m"), d.height_m)?;
-        material(format!("{field}.leaf"), &d.leaf)?;
+        known_material(scene, path, format!("{field}.leaf"), &d.leaf)?;
         on_a_wall(scene, path, &field, d.at, d.width_m)?;
     }
+    Ok(())
+}
+
+/// Every window: on a wall long enough for it, its size, sill and material.
+fn windows(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     for (i, w) in scene.windows.iter().enumerate() {
         let field = item("windows", i, w.id.as_deref());
         check_points(path, &format!("{field}.at"), &[w.at])?;
@@ -133,10 +172,15 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
                 format!("must be 0 m or more, is {}", w.sill_m),
             );
         }
-        material(format!("{field}.material"), &w.material)?;
+        known_material(scene, path, format!("{field}.material"), &w.material)?;
         on_a_wall(scene, path, &field, w.at, w.width_m)?;
     }
+    Ok(())
+}
 
+/// Every room: a name used once, a simple polygon, its finishes and light level.
+fn rooms(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     let mut names = HashSet::new();
     for (i, r) in scene.rooms.iter().enumerate() {
         let field = item("rooms", i, Some(&r.name));
@@ -154,12 +198,12 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
         }
         check_points(path, &format!("{field}.polygon"), &r.polygon)?;
         super::validate_layout::simple_polygon(path, &format!("{field}.polygon"), &r.polygon)?;
-        material(format!("{field}.floor"), &r.floor)?;
+        known_material(scene, path, format!("{field}.floor"), &r.floor)?;
         if let Some(m) = &r.wall_finish {
-            material(format!("{field}.wall_finish"), m)?;
+            known_material(scene, path, format!("{field}.wall_finish"), m)?;
         }
         if let Some(m) = &r.ceiling {
-            material(format!("{field}.ceiling"), m)?;
+            known_material(scene, path, format!("{field}.ceiling"), m)?;
         }
         if !(r.light_level.is_finite() && r.light_level >= 0.0) {
             return err(
@@ -168,7 +212,12 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
             );
         }
     }
+    Ok(())
+}
 
+/// Every poster: an id used once, where it hangs, its size and facing.
+fn posters(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     let mut ids = HashSet::new();
     for (i, p) in scene.posters.iter().enumerate() {
         let field = item("posters", i, Some(&p.id));
@@ -197,7 +246,13 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
         )?;
         positive(path, &format!("{field}.centre_height_m"), p.centre_height_m)?;
     }
+    Ok(())
+}
 
+/// Every piece of furniture (shape, size, material, yaw, elevation, repeat) and the number
+/// of pieces in all.
+fn furniture(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     for (i, f) in scene.furniture.iter().enumerate() {
         let field = item("furniture", i, f.id.as_deref());
         check_points(path, &format!("{field}.at"), &[f.at])?;
@@ -222,7 +277,7 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
                 positive(path, &format!("{field}.height_m"), height_m)?;
             }
         }
-        material(format!("{field}.material"), &f.material)?;
+        known_material(scene, path, format!("{field}.material"), &f.material)?;
         finite(path, &format!("{field}.yaw_deg"), f.yaw_deg, "degrees")?;
         if !(f.elevation_m.is_finite() && (0.0..=MAX_COORDINATE_M).contains(&f.elevation_m)) {
             return err(
@@ -274,7 +329,13 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
             format!("makes {pieces} pieces with their copies, more than {MAX_PIECES}"),
         );
     }
+    Ok(())
+}
 
+/// Every AP: an id used once, inside the outline and under the ceiling, its powers and its
+/// BSSIDs (well formed, each used once in the scene).
+fn access_points(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     let mut ap_ids = HashSet::new();
     let mut bssids = HashSet::new();
     for (i, ap) in scene.access_points.iter().enumerate() {
@@ -335,7 +396,13 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<(), SceneError> {
             }
         }
     }
+    Ok(())
+}
 
+/// The survey: listed points inside the outline, areas in known rooms with a spacing that
+/// makes a bounded grid.
+fn survey(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+    let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     for (i, p) in scene.survey.points.iter().enumerate() {
         let field = format!("survey.points[{i}]");
         check_points(path, &field, &[*p])?;
