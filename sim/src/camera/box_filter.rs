@@ -2,7 +2,7 @@
 //! of linear light) averaged in linear light and encoded to sRGB RGB8. Used when the adapter is itself the CPU
 //! (lavapipe, llvmpipe), whose compute shaders do this several times slower.
 
-use super::texels::{linear_to_srgb, sqrt_byte_to_linear};
+use super::texture::texels::{linear_to_srgb, sqrt_byte_to_linear};
 use std::sync::OnceLock;
 
 /// Square-root byte to linear light in 0–65535.

@@ -9,7 +9,7 @@
 
 use super::box_filter::encode_table;
 use super::lighting::{DAY_COLOUR, LIGHT_COLOUR};
-use super::texels::srgb_to_linear;
+use super::texture::texels::srgb_to_linear;
 use super::CameraError;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -543,7 +543,7 @@ mod tests {
         assert_eq!(img, before);
         apply_gains(&mut img, [2.0, 1.0, 0.5]);
         // In linear light: sRGB 128 is 0.216, doubled and halved.
-        let want = |f: f32| super::super::texels::linear_to_srgb(srgb_to_linear(128) * f);
+        let want = |f: f32| super::super::texture::texels::linear_to_srgb(srgb_to_linear(128) * f);
         assert_eq!(&img[128 * 3..128 * 3 + 3], &[want(2.0), 128, want(0.5)]);
         assert_eq!(img[255 * 3], 255);
     }

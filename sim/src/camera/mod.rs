@@ -17,53 +17,42 @@
 //! ```
 //!
 //! `README.md` beside this file describes the look, the light model and the TOML form of
-//! [`Conditions`].
+//! [`Conditions`]. The parts: `gpu/` (the wgpu device, pipelines, renderer and its targets),
+//! `mesh/` (the scene as triangle meshes, occlusion culling), `texture/` (the texture
+//! layers), and beside them the camera model (settings, conditions, exposure, box filter).
 
-mod atlas;
 mod box_filter;
 mod conditions;
-mod designs;
 mod error;
 mod exposure;
-mod floor;
-pub mod font;
-mod furniture;
 mod gpu;
 mod lighting;
 pub mod math;
 mod mesh;
 mod params;
-mod people;
-mod pipelines;
-mod renderer;
-mod scene_mesh;
-mod shapes;
 mod sheet;
-mod signage;
-mod structure;
-mod texels;
-mod texture_set;
-mod textures;
-mod visibility;
-mod workers;
+mod texture;
 
 pub use conditions::{Conditions, FurnitureMove, Light, Person, PosterChange};
 pub use error::CameraError;
 pub use exposure::{ControlMode, ExposureParams, Metering, PhotoExposure};
 pub use params::{BackendChoice, CameraParams, FilterSide, SensorNoise};
 pub use sheet::{contact_sheet, sheet_views, RgbImage, SheetView};
+pub use texture::font;
 
+use gpu::device::Gpu;
+use gpu::renderer::{Renderer, ViewSetup};
+use gpu::uniform::ViewUniform;
+use gpu::workers::{render_pieces, Worker};
 use lighting::LightField;
 use math::{frustum_planes, look_to, mul, perspective};
-use mesh::{ChunkGrid, Mesh};
+use mesh::builder::{ChunkGrid, Mesh};
+use mesh::structure::Ctx;
+use mesh::visibility::Visibility;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use renderer::{Renderer, ViewSetup, ViewUniform};
-use structure::Ctx;
-use texture_set::{poster_texels, TextureSet};
-use visibility::Visibility;
-use workers::{render_pieces, Worker};
+use texture::{poster_texels, TextureSet};
 
 use crate::scene::layout::{wall_blocks, Block};
 use crate::Scene;
@@ -122,7 +111,7 @@ impl Camera {
         let blocks = wall_blocks(scene);
         let light = LightField::new(scene, &blocks);
         let tex = TextureSet::new(scene);
-        let gpu = gpu::Gpu::open(params.backend)?;
+        let gpu = Gpu::open(params.backend)?;
         let devices = params.devices_for(&gpu.info, wivi_localizer::threads::thread_count());
         let renderer = Self::renderer(gpu, &params, &tex, devices)?;
         let (lo, hi) = scene.bounds();
@@ -135,9 +124,9 @@ impl Camera {
             grid,
             eye_z_m: params.height_m,
         };
-        let meshes = scene_mesh::building(&ctx, &light);
-        let movable = scene_mesh::movables(&ctx, &light, &[]);
-        let people = scene_mesh::people(&ctx, &light, &[]);
+        let meshes = mesh::building(&ctx, &light);
+        let movable = mesh::movables(&ctx, &light, &[]);
+        let people = mesh::people(&ctx, &light, &[]);
         let stats = MeshStats {
             building_triangles: meshes.iter().map(Mesh::triangles).sum(),
             movable_triangles: movable.0.triangles(),
@@ -166,7 +155,7 @@ impl Camera {
     /// The pipelines, textures and targets of one device, its box filter on its share of
     /// the threads.
     fn renderer(
-        gpu: gpu::Gpu,
+        gpu: Gpu,
         params: &CameraParams,
         tex: &TextureSet,
         devices: usize,
@@ -191,7 +180,7 @@ impl Camera {
         while self.workers.len() < wanted {
             // Only the first device's adapter gives the first device's bytes.
             let first = &self.workers[0].renderer.gpu.info;
-            let opened = gpu::Gpu::open(self.params.backend)
+            let opened = Gpu::open(self.params.backend)
                 .ok()
                 .filter(|gpu| gpu.info == *first)
                 .map(|gpu| Self::renderer(gpu, &self.params, &self.tex, self.devices));
@@ -411,7 +400,7 @@ impl Camera {
             eye_z_m: self.params.height_m,
         };
         if self.state.0 != c.furniture_moves {
-            self.movable = scene_mesh::movables(&ctx, &self.light, &c.furniture_moves);
+            self.movable = mesh::movables(&ctx, &self.light, &c.furniture_moves);
             for w in &mut self.workers {
                 w.upload_movables(&self.movable);
             }
@@ -433,7 +422,7 @@ impl Camera {
             self.state.1 = c.poster_changes.clone();
         }
         if self.state.2 != c.people {
-            self.people = scene_mesh::people(&ctx, &self.light, &c.people);
+            self.people = mesh::people(&ctx, &self.light, &c.people);
             for w in &mut self.workers {
                 w.upload_people(&self.people);
             }

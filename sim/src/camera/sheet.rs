@@ -1,7 +1,7 @@
 //! Pictures for people: one view as an RGB image, and contact sheets of many views upscaled
 //! (nearest neighbour) with a label under each.
 
-use super::font;
+use super::texture::font;
 use super::View;
 use crate::geometry::{bounds, point_in_polygon};
 use crate::Scene;

@@ -1,10 +1,10 @@
 //! People as simple figures: legs, a torso, arms, a neck and a head with hair, in their
 //! clothing colours.
 
-use super::conditions::Person;
-use super::mesh::{Look, MeshBuilder, Pass};
+use super::builder::{Look, MeshBuilder, Pass};
 use super::shapes::{add_ellipsoid, add_prism, Face, UprightBox, Uv};
-use super::texels::linear_rgb;
+use crate::camera::conditions::Person;
+use crate::camera::texture::texels::linear_rgb;
 use crate::scene::parse_hex_color;
 
 /// Shoulder breadth of an adult, in metres (about 0.40 m; ISO 7250-1 body measures, adult

@@ -1,8 +1,8 @@
 //! Primitive solids on the mesh builder: upright boxes and prisms (cylinders), with
 //! world-mapped or face-mapped texture coordinates.
 
-use super::math::{add, scale, Vec3};
-use super::mesh::{Look, MeshBuilder, Pass};
+use super::builder::{Look, MeshBuilder, Pass};
+use crate::camera::math::{add, scale, Vec3};
 
 /// A face of an upright box, in its own frame (before its yaw).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,12 +1,20 @@
 //! Every texture layer a scene needs, built once: one per material, one per design (locker
 //! fronts, bookshelves, vending machines, boards, light panels, signs), one per poster.
+//!
+//! The parts: [`texels`] (the linear-light image a texture is painted on, its mip chain and
+//! the byte encodings of light), [`materials`] (the procedural tiling materials), [`designs`]
+//! (lockers, books, boards, signs, posters), [`font`] (the bitmap font of signs and titles).
+
+pub mod designs;
+pub mod font;
+pub mod materials;
+pub mod texels;
 
 use super::conditions::PosterChange;
-use super::designs;
-use super::texels::{linear_rgb, Texels};
-use super::textures::material_texels;
 use crate::scene::{parse_hex_color, FurnitureKind, Poster, Scene};
+use materials::material_texels;
 use std::collections::BTreeMap;
+use texels::{linear_rgb, Texels};
 
 /// Size of a room sign plate (width, height), in metres.
 pub const SIGN_SIZE_M: [f32; 2] = [0.36, 0.18];
@@ -117,7 +125,7 @@ impl TextureSet {
 }
 
 fn designs_size() -> usize {
-    super::textures::LAYER_PX
+    materials::LAYER_PX
 }
 
 /// The texture of `poster`, changed by `change` if any.

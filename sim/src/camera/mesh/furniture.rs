@@ -2,11 +2,11 @@
 //! books, locker banks, vending machines, boards, sofas, plants, bins, stairs. The scene's
 //! box or cylinder is the piece's envelope (what the robot collides with).
 
-use super::mesh::{Look, MeshBuilder, Pass};
+use super::builder::{Look, MeshBuilder, Pass};
 use super::shapes::{add_ellipsoid, add_prism, Face, UprightBox, Uv};
 use super::structure::{Ctx, MatLook, FURNITURE_CELL_M};
-use super::texels::linear_rgb;
-use super::texture_set::NOTICE_VARIANTS;
+use crate::camera::texture::texels::linear_rgb;
+use crate::camera::texture::NOTICE_VARIANTS;
 use crate::geometry::point_segment_distance;
 use crate::scene::layout::Part;
 use crate::scene::{Furniture, FurnitureKind, Shape};
@@ -226,7 +226,7 @@ fn add_box_piece(
                 bx,
                 m,
                 front,
-                Look::layer(ctx.tex.books + serial % super::texture_set::BOOK_VARIANTS),
+                Look::layer(ctx.tex.books + serial % crate::camera::texture::BOOK_VARIANTS),
                 Uv::Face(w, h / (5.0 * BOOK_SHELF_M)),
             );
         }

@@ -2,8 +2,8 @@
 //! machines, whiteboards, notice boards, ceiling light panels, exit signs, room signs and
 //! posters. Each is one texture layer; what makes a place recognizable.
 
+use super::materials::{Lattice, LAYER_PX};
 use super::texels::{linear_rgb, Texels};
-use super::textures::{Lattice, LAYER_PX};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -1,8 +1,8 @@
 //! Triangle meshes on the CPU: the vertex the shaders read, a builder that subdivides
 //! surfaces so baked lighting can vary across them, and spatial chunks for culling.
 
-use super::lighting::LightField;
-use super::math::{add, cross, normalize, scale, sub, Vec3};
+use crate::camera::lighting::LightField;
+use crate::camera::math::{add, cross, normalize, scale, sub, Vec3};
 use bytemuck::{Pod, Zeroable};
 
 /// Side of a culling chunk on the floor, in metres.

@@ -5,11 +5,11 @@
 //! GPUs), or one readback of the layers and the box filter on the CPU (when the adapter is
 //! the CPU itself).
 
-use super::box_filter::{box_filter, AtlasLayout};
-use super::gpu::Gpu;
-use super::params::FilterSide;
+use super::device::Gpu;
 use super::pipelines::{Pipelines, COLOR_FORMAT, DEPTH_FORMAT};
-use super::CameraError;
+use crate::camera::box_filter::{box_filter, AtlasLayout};
+use crate::camera::params::FilterSide;
+use crate::camera::CameraError;
 use bytemuck::{Pod, Zeroable};
 
 #[repr(C)]

@@ -1,10 +1,10 @@
 //! Room signs beside doors, exit signs over exterior doors, and posters: flat plates on wall
 //! faces that make places recognizable.
 
-use super::math::Vec3;
-use super::mesh::{Look, MeshBuilder, Pass};
+use super::builder::{Look, MeshBuilder, Pass};
 use super::structure::{door_lintel, Ctx, FRAME_W_M};
-use super::texture_set::{EXIT_SIZE_M, SIGN_SIZE_M};
+use crate::camera::math::Vec3;
+use crate::camera::texture::{EXIT_SIZE_M, SIGN_SIZE_M};
 use crate::geometry::point_in_polygon;
 use crate::scene::Poster;
 

@@ -2,14 +2,14 @@
 //! door leaves, frames and handles, windows with frames and sills, floors, ceilings, ceiling
 //! light panels, and the outdoor backdrop.
 
+use super::builder::{ChunkGrid, Look, MeshBuilder, Pass, CHUNK_M, EXTERIOR_GLASS};
 use super::floor::{add_surface, CELL_M};
-use super::lighting::{ceiling_lights, LIGHT_PANEL_M};
-use super::math::{normalize, Vec3};
-use super::mesh::{ChunkGrid, Look, MeshBuilder, Pass, CHUNK_M, EXTERIOR_GLASS};
 use super::shapes::{Face, UprightBox, Uv};
-use super::texels::linear_rgb;
-use super::texture_set::TextureSet;
-use super::textures::uv_per_m;
+use crate::camera::lighting::{ceiling_lights, LIGHT_PANEL_M};
+use crate::camera::math::{normalize, Vec3};
+use crate::camera::texture::materials::uv_per_m;
+use crate::camera::texture::texels::linear_rgb;
+use crate::camera::texture::TextureSet;
 use crate::geometry::{point_in_polygon, point_segment_distance};
 use crate::scene::layout::{Block, Part};
 use crate::scene::{parse_hex_color, Scene, Texture};

@@ -7,7 +7,7 @@
 //! a ray that leaves the floor's grid unblocked sees the outdoor backdrop in its direction.
 //! The sets are computed on first use and kept.
 
-use super::mesh::ChunkGrid;
+use super::builder::ChunkGrid;
 use crate::scene::layout::{Block, Part};
 use crate::scene::{Scene, Texture};
 use std::collections::HashMap;

@@ -3,30 +3,17 @@
 //! one submit and one readback per batch).
 
 use super::atlas::Atlas;
-use super::gpu::Gpu;
-use super::math::{box_in_frustum, cross, dot, normalize, sub, Mat4, Vec3};
-use super::mesh::{Chunk, Mesh};
-use super::params::FilterSide;
+use super::device::Gpu;
 use super::pipelines::Pipelines;
-use super::texels::Texels;
-use super::textures::LAYER_PX;
-use super::CameraError;
-use bytemuck::{Pod, Zeroable};
+use super::uniform::ViewUniform;
+use crate::camera::math::{box_in_frustum, cross, dot, normalize, sub, Vec3};
+use crate::camera::mesh::builder::{Chunk, Mesh};
+use crate::camera::mesh::visibility;
+use crate::camera::params::FilterSide;
+use crate::camera::texture::materials::LAYER_PX;
+use crate::camera::texture::texels::Texels;
+use crate::camera::CameraError;
 use wgpu::util::DeviceExt;
-
-/// What the shaders know about one view (WGSL `ViewU`).
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct ViewUniform {
-    /// World to clip space.
-    pub view_proj: Mat4,
-    /// Eye position (m) and exposure gain.
-    pub eye: [f32; 4],
-    /// Ceiling-light weight, daylight weight, exterior glass coverage, supersampling.
-    pub light: [f32; 4],
-    /// Ceiling height (m), backdrop gain, unused, interior glass coverage.
-    pub misc: [f32; 4],
-}
 
 /// A view to draw: its uniform, its frustum planes and potentially visible chunks.
 pub struct ViewSetup {
@@ -115,7 +102,7 @@ impl GpuMesh {
         for (k, c) in self.chunks.iter().enumerate() {
             if self.occludable {
                 if let Some(bits) = &view.visible {
-                    if !super::visibility::has(bits, c.id) {
+                    if !visibility::has(bits, c.id) {
                         continue;
                     }
                 }

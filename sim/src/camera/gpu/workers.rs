@@ -4,9 +4,9 @@
 //! its own thread with pieces of one call's views, keep them all busy. Each view is drawn
 //! alone in its pass on whichever device, so the bytes are the same.
 
-use super::mesh::{Mesh, Pass};
 use super::renderer::{DrawList, GpuMesh, Renderer, ViewSetup};
-use super::CameraError;
+use crate::camera::mesh::builder::{Mesh, Pass};
+use crate::camera::CameraError;
 use rand_chacha::ChaCha8Rng;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;

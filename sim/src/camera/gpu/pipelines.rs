@@ -1,8 +1,8 @@
 //! The GPU programs: the three render pipelines (lit surfaces, outdoor backdrop, glass) and
 //! the box filter's compute pipeline, with the bind group layout they share.
 
-use super::mesh::Vertex;
-use super::renderer::ViewUniform;
+use super::uniform::ViewUniform;
+use crate::camera::mesh::builder::Vertex;
 
 /// Format of the supersampled views: the square root of linear light in bytes (shading is
 /// linear, storage near-perceptual; far cheaper for a CPU rasterizer to encode than sRGB).

@@ -1,8 +1,8 @@
 //! Floors and ceilings: each room's outline cut along a square grid (so lighting baked per
 //! vertex varies across the room), each piece triangulated.
 
-use super::math::Vec3;
-use super::mesh::{Look, MeshBuilder, Pass};
+use super::builder::{Look, MeshBuilder, Pass};
+use crate::camera::math::Vec3;
 use crate::geometry::{bounds, point_in_polygon, polygon_signed_area};
 
 /// Side of a floor and ceiling cell, in metres.

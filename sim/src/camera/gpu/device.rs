@@ -1,8 +1,8 @@
 //! Opening a headless wgpu device: Vulkan first (a GPU, or Mesa's lavapipe on the CPU), then
 //! GL on EGL (Mesa's llvmpipe); no window, no display.
 
-use super::params::BackendChoice;
-use super::CameraError;
+use crate::camera::params::BackendChoice;
+use crate::camera::CameraError;
 use std::sync::{Arc, Mutex};
 
 /// An open device and its queue, with what it is and the first error it reported.
