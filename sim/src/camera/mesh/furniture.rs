@@ -6,7 +6,7 @@ use super::builder::{Look, MeshBuilder, Pass};
 use super::shapes::{add_ellipsoid, add_prism, Face, UprightBox, Uv};
 use super::structure::{Ctx, MatLook, FURNITURE_CELL_M};
 use crate::camera::texture::texels::linear_rgb;
-use crate::camera::texture::NOTICE_VARIANTS;
+use crate::camera::texture::{BOOK_VARIANTS, NOTICE_VARIANTS};
 use crate::geometry::point_segment_distance;
 use crate::scene::layout::Part;
 use crate::scene::{Furniture, FurnitureKind, Shape};
@@ -142,6 +142,7 @@ fn detailed(b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook, front: Face, deta
     });
 }
 
+/// One box-shaped piece, drawn as its kind looks; `serial` picks its pattern (books, notices).
 fn add_box_piece(
     ctx: &Ctx,
     b: &mut MeshBuilder,
@@ -150,194 +151,244 @@ fn add_box_piece(
     m: &MatLook,
     serial: u32,
 ) {
+    match f.kind {
+        FurnitureKind::Desk | FurnitureKind::Table => add_table(ctx, b, bx, m, f.kind),
+        FurnitureKind::Chair => add_chair(ctx, b, bx, m),
+        FurnitureKind::Bench => add_bench(ctx, b, bx, m),
+        FurnitureKind::Shelf => add_shelf(ctx, b, bx, m, serial),
+        FurnitureKind::Locker => add_locker(ctx, b, f, bx, m),
+        FurnitureKind::VendingMachine => add_vending_machine(ctx, b, f, bx, m),
+        FurnitureKind::Whiteboard | FurnitureKind::Noticeboard => {
+            add_board(ctx, b, f.kind, bx, serial)
+        }
+        FurnitureKind::Counter => add_counter(ctx, b, bx, m),
+        FurnitureKind::Sofa => add_sofa(b, bx, m),
+        FurnitureKind::Stairs => add_stairs(b, bx, m),
+        FurnitureKind::Plant => {
+            let r = bx.half_m[0].min(bx.half_m[1]);
+            add_plant(ctx, b, bx.centre, r, bx.z0_m, bx.z1_m, m);
+        }
+        FurnitureKind::Bin | FurnitureKind::Pillar | FurnitureKind::Other => solid(b, bx, m),
+    }
+}
+
+/// A desk or table: a top on four steel legs; a desk has a modesty panel along its back.
+fn add_table(ctx: &Ctx, b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook, kind: FurnitureKind) {
+    let (hx, hy) = (bx.half_m[0], bx.half_m[1]);
+    let (z0, z1) = (bx.z0_m, bx.z1_m);
+    let top = part(bx, [-hx, hx], [-hy, hy], [z1 - 0.03, z1]);
+    top.add(b, Pass::Opaque, &Face::ALL, FURNITURE_CELL_M, |_| {
+        (m.look, Uv::World(m.uv_per_m))
+    });
+    legs(b, bx, z1 - 0.03, 0.04, 0.03, &steel(ctx));
+    if kind == FurnitureKind::Desk {
+        // Modesty panel along the back.
+        let panel = part(
+            bx,
+            [-hx + 0.05, hx - 0.05],
+            [-hy + 0.04, -hy + 0.06],
+            [z0 + 0.3, z1 - 0.03],
+        );
+        solid(b, &panel, m);
+    }
+}
+
+/// A chair: seat on steel legs and, when the envelope is tall enough, a back on two posts.
+fn add_chair(ctx: &Ctx, b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook) {
     let (hx, hy) = (bx.half_m[0], bx.half_m[1]);
     let (z0, z1) = (bx.z0_m, bx.z1_m);
     let h = z1 - z0;
-    match f.kind {
-        FurnitureKind::Desk | FurnitureKind::Table => {
-            let top = part(bx, [-hx, hx], [-hy, hy], [z1 - 0.03, z1]);
-            top.add(b, Pass::Opaque, &Face::ALL, FURNITURE_CELL_M, |_| {
-                (m.look, Uv::World(m.uv_per_m))
-            });
-            legs(b, bx, z1 - 0.03, 0.04, 0.03, &steel(ctx));
-            if f.kind == FurnitureKind::Desk {
-                // Modesty panel along the back.
-                let panel = part(
-                    bx,
-                    [-hx + 0.05, hx - 0.05],
-                    [-hy + 0.04, -hy + 0.06],
-                    [z0 + 0.3, z1 - 0.03],
-                );
-                solid(b, &panel, m);
-            }
-        }
-        FurnitureKind::Chair => {
-            // A chair faces local +y: the back rises along its −y edge.
-            let seat_z = if h >= 0.6 {
-                z0 + (0.45f32).min(h * 0.55)
-            } else {
-                z1
-            };
-            let seat = part(bx, [-hx, hx], [-hy, hy], [seat_z - 0.04, seat_z]);
-            solid(b, &seat, m);
-            legs(
-                b,
-                &part(bx, [-hx, hx], [-hy, hy], [z0, seat_z]),
-                seat_z - 0.04,
-                0.025,
-                0.02,
-                &steel(ctx),
-            );
-            if h >= 0.6 {
-                let back = part(bx, [-hx, hx], [-hy, -hy + 0.04], [seat_z + 0.12, z1]);
-                solid(b, &back, m);
-                let posts = steel(ctx);
-                b.set_detail(true);
-                for x in [-hx + 0.02, hx - 0.04] {
-                    part(
-                        bx,
-                        [x, x + 0.02],
-                        [-hy, -hy + 0.02],
-                        [seat_z, seat_z + 0.12],
-                    )
-                    .add(b, Pass::Opaque, &Face::SIDES, 10.0, |_| {
-                        (posts.look, Uv::World(1.0))
-                    });
-                }
-                b.set_detail(false);
-            }
-        }
-        FurnitureKind::Bench => {
-            solid(b, &part(bx, [-hx, hx], [-hy, hy], [z1 - 0.05, z1]), m);
-            let st = steel(ctx);
-            for x in [-hx + 0.05, hx - 0.1] {
-                solid(
-                    b,
-                    &part(bx, [x, x + 0.05], [-hy + 0.03, hy - 0.03], [z0, z1 - 0.05]),
-                    &st,
-                );
-            }
-        }
-        FurnitureKind::Shelf => {
-            let front = front_face(ctx, bx);
-            let w = bx.face_width_m(front);
-            detailed(
-                b,
+    // A chair faces local +y: the back rises along its −y edge.
+    let seat_z = if h >= 0.6 {
+        z0 + (0.45f32).min(h * 0.55)
+    } else {
+        z1
+    };
+    let seat = part(bx, [-hx, hx], [-hy, hy], [seat_z - 0.04, seat_z]);
+    solid(b, &seat, m);
+    legs(
+        b,
+        &part(bx, [-hx, hx], [-hy, hy], [z0, seat_z]),
+        seat_z - 0.04,
+        0.025,
+        0.02,
+        &steel(ctx),
+    );
+    if h >= 0.6 {
+        let back = part(bx, [-hx, hx], [-hy, -hy + 0.04], [seat_z + 0.12, z1]);
+        solid(b, &back, m);
+        let posts = steel(ctx);
+        b.set_detail(true);
+        for x in [-hx + 0.02, hx - 0.04] {
+            part(
                 bx,
-                m,
-                front,
-                Look::layer(ctx.tex.books + serial % crate::camera::texture::BOOK_VARIANTS),
-                Uv::Face(w, h / (5.0 * BOOK_SHELF_M)),
-            );
-        }
-        FurnitureKind::Locker => {
-            let front = front_face(ctx, bx);
-            let w = bx.face_width_m(front);
-            let tint = ctx.colour(&f.material);
-            detailed(
-                b,
-                bx,
-                m,
-                front,
-                Look::layer(ctx.tex.locker).tinted(tint),
-                Uv::Face((w / LOCKER_DOOR_M).round().max(1.0), 1.0),
-            );
-        }
-        FurnitureKind::VendingMachine => {
-            let front = front_face(ctx, bx);
-            let layer = ctx
-                .tex
-                .vending
-                .get(&f.material)
-                .copied()
-                .unwrap_or(ctx.tex.white);
-            let mut look = Look::layer(layer);
-            look.emit_always = 0.5;
-            detailed(b, bx, m, front, look, Uv::Face(1.0, 1.0));
-        }
-        FurnitureKind::Whiteboard | FurnitureKind::Noticeboard => {
-            let layer = if f.kind == FurnitureKind::Whiteboard {
-                ctx.tex.whiteboard
-            } else {
-                ctx.tex.notice + serial % NOTICE_VARIANTS
-            };
-            let faces: &[Face] = &Face::ALL;
-            let frame = ctx.plain([0x9a, 0x9c, 0xa0]);
-            // The board is the thin box; both broad faces show it.
-            let broad = if bx.half_m[0] >= bx.half_m[1] {
-                [Face::PosY, Face::NegY]
-            } else {
-                [Face::PosX, Face::NegX]
-            };
-            bx.add(b, Pass::Opaque, faces, FURNITURE_CELL_M, |face| {
-                if broad.contains(&face) {
-                    (Look::layer(layer), Uv::Face(1.0, 1.0))
-                } else {
-                    (frame.look, Uv::World(1.0))
-                }
+                [x, x + 0.02],
+                [-hy, -hy + 0.02],
+                [seat_z, seat_z + 0.12],
+            )
+            .add(b, Pass::Opaque, &Face::SIDES, 10.0, |_| {
+                (posts.look, Uv::World(1.0))
             });
         }
-        FurnitureKind::Counter => {
-            solid(b, &part(bx, [-hx, hx], [-hy, hy], [z0, z1 - 0.04]), m);
-            let top = ctx.plain([0xd9, 0xd4, 0xc7]);
-            solid(
-                b,
-                &part(
-                    bx,
-                    [-hx - 0.03, hx + 0.03],
-                    [-hy - 0.03, hy + 0.03],
-                    [z1 - 0.04, z1],
-                ),
-                &top,
-            );
+        b.set_detail(false);
+    }
+}
+
+/// A bench: a board on two steel frames.
+fn add_bench(ctx: &Ctx, b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook) {
+    let (hx, hy) = (bx.half_m[0], bx.half_m[1]);
+    let (z0, z1) = (bx.z0_m, bx.z1_m);
+    solid(b, &part(bx, [-hx, hx], [-hy, hy], [z1 - 0.05, z1]), m);
+    let st = steel(ctx);
+    for x in [-hx + 0.05, hx - 0.1] {
+        solid(
+            b,
+            &part(bx, [x, x + 0.05], [-hy + 0.03, hy - 0.03], [z0, z1 - 0.05]),
+            &st,
+        );
+    }
+}
+
+/// A shelf: books (one of the book patterns, by `serial`) on its front face.
+fn add_shelf(ctx: &Ctx, b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook, serial: u32) {
+    let h = bx.z1_m - bx.z0_m;
+    let front = front_face(ctx, bx);
+    let w = bx.face_width_m(front);
+    detailed(
+        b,
+        bx,
+        m,
+        front,
+        Look::layer(ctx.tex.books + serial % BOOK_VARIANTS),
+        Uv::Face(w, h / (5.0 * BOOK_SHELF_M)),
+    );
+}
+
+/// A locker bank: locker doors, tinted by its material, across its front face.
+fn add_locker(ctx: &Ctx, b: &mut MeshBuilder, f: &Furniture, bx: &UprightBox, m: &MatLook) {
+    let front = front_face(ctx, bx);
+    let w = bx.face_width_m(front);
+    let tint = ctx.colour(&f.material);
+    detailed(
+        b,
+        bx,
+        m,
+        front,
+        Look::layer(ctx.tex.locker).tinted(tint),
+        Uv::Face((w / LOCKER_DOOR_M).round().max(1.0), 1.0),
+    );
+}
+
+/// A vending machine: its lit product window (by body material) on its front face.
+fn add_vending_machine(
+    ctx: &Ctx,
+    b: &mut MeshBuilder,
+    f: &Furniture,
+    bx: &UprightBox,
+    m: &MatLook,
+) {
+    let front = front_face(ctx, bx);
+    let layer = ctx
+        .tex
+        .vending
+        .get(&f.material)
+        .copied()
+        .unwrap_or(ctx.tex.white);
+    let mut look = Look::layer(layer);
+    look.emit_always = 0.5;
+    detailed(b, bx, m, front, look, Uv::Face(1.0, 1.0));
+}
+
+/// A whiteboard or notice board (one of the notice patterns, by `serial`): the board on both
+/// broad faces, a grey frame on the edges.
+fn add_board(ctx: &Ctx, b: &mut MeshBuilder, kind: FurnitureKind, bx: &UprightBox, serial: u32) {
+    let layer = if kind == FurnitureKind::Whiteboard {
+        ctx.tex.whiteboard
+    } else {
+        ctx.tex.notice + serial % NOTICE_VARIANTS
+    };
+    let faces: &[Face] = &Face::ALL;
+    let frame = ctx.plain([0x9a, 0x9c, 0xa0]);
+    // The board is the thin box; both broad faces show it.
+    let broad = if bx.half_m[0] >= bx.half_m[1] {
+        [Face::PosY, Face::NegY]
+    } else {
+        [Face::PosX, Face::NegX]
+    };
+    bx.add(b, Pass::Opaque, faces, FURNITURE_CELL_M, |face| {
+        if broad.contains(&face) {
+            (Look::layer(layer), Uv::Face(1.0, 1.0))
+        } else {
+            (frame.look, Uv::World(1.0))
         }
-        FurnitureKind::Sofa => {
-            // Faces local +y: the back along −y, arms at both ends.
-            let seat_h = (0.45f32).min(h * 0.6);
-            solid(b, &part(bx, [-hx, hx], [-hy, hy], [z0, z0 + seat_h]), m);
-            solid(
-                b,
-                &part(bx, [-hx, hx], [-hy, -hy + 0.22], [z0 + seat_h, z1]),
-                m,
-            );
-            for x in [-hx, hx - 0.16] {
-                solid(
-                    b,
-                    &part(
-                        bx,
-                        [x, x + 0.16],
-                        [-hy + 0.22, hy],
-                        [z0 + seat_h, z0 + seat_h + 0.2],
-                    ),
-                    m,
-                );
-            }
-        }
-        FurnitureKind::Stairs => {
-            // Steps rise along local +y; a rise of about 0.17 m each (building codes: ≤ 0.18 m).
-            let n = ((h / 0.17).round() as usize).max(1);
-            for i in 0..n {
-                let y0 = -hy + 2.0 * hy * i as f32 / n as f32;
-                let step = part(
-                    bx,
-                    [-hx, hx],
-                    [y0, hy],
-                    [z0, z0 + h * (i + 1) as f32 / n as f32],
-                );
-                step.add(
-                    b,
-                    Pass::Opaque,
-                    &[Face::NegY, Face::Top, Face::PosX, Face::NegX],
-                    FURNITURE_CELL_M,
-                    |_| (m.look, Uv::World(m.uv_per_m)),
-                );
-            }
-        }
-        FurnitureKind::Plant => {
-            let r = hx.min(hy);
-            add_plant(ctx, b, bx.centre, r, z0, z1, m);
-        }
-        FurnitureKind::Bin | FurnitureKind::Pillar | FurnitureKind::Other => solid(b, bx, m),
+    });
+}
+
+/// A counter: its body under a light top that overhangs it by 3 cm.
+fn add_counter(ctx: &Ctx, b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook) {
+    let (hx, hy) = (bx.half_m[0], bx.half_m[1]);
+    let (z0, z1) = (bx.z0_m, bx.z1_m);
+    solid(b, &part(bx, [-hx, hx], [-hy, hy], [z0, z1 - 0.04]), m);
+    let top = ctx.plain([0xd9, 0xd4, 0xc7]);
+    solid(
+        b,
+        &part(
+            bx,
+            [-hx - 0.03, hx + 0.03],
+            [-hy - 0.03, hy + 0.03],
+            [z1 - 0.04, z1],
+        ),
+        &top,
+    );
+}
+
+/// A sofa facing local +y: seat, back along −y, arms at both ends.
+fn add_sofa(b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook) {
+    let (hx, hy) = (bx.half_m[0], bx.half_m[1]);
+    let (z0, z1) = (bx.z0_m, bx.z1_m);
+    let h = z1 - z0;
+    let seat_h = (0.45f32).min(h * 0.6);
+    solid(b, &part(bx, [-hx, hx], [-hy, hy], [z0, z0 + seat_h]), m);
+    solid(
+        b,
+        &part(bx, [-hx, hx], [-hy, -hy + 0.22], [z0 + seat_h, z1]),
+        m,
+    );
+    for x in [-hx, hx - 0.16] {
+        solid(
+            b,
+            &part(
+                bx,
+                [x, x + 0.16],
+                [-hy + 0.22, hy],
+                [z0 + seat_h, z0 + seat_h + 0.2],
+            ),
+            m,
+        );
+    }
+}
+
+/// Stairs rising along local +y, a rise of about 0.17 m each (building codes: ≤ 0.18 m).
+fn add_stairs(b: &mut MeshBuilder, bx: &UprightBox, m: &MatLook) {
+    let (hx, hy) = (bx.half_m[0], bx.half_m[1]);
+    let (z0, z1) = (bx.z0_m, bx.z1_m);
+    let h = z1 - z0;
+    let n = ((h / 0.17).round() as usize).max(1);
+    for i in 0..n {
+        let y0 = -hy + 2.0 * hy * i as f32 / n as f32;
+        let step = part(
+            bx,
+            [-hx, hx],
+            [y0, hy],
+            [z0, z0 + h * (i + 1) as f32 / n as f32],
+        );
+        step.add(
+            b,
+            Pass::Opaque,
+            &[Face::NegY, Face::Top, Face::PosX, Face::NegX],
+            FURNITURE_CELL_M,
+            |_| (m.look, Uv::World(m.uv_per_m)),
+        );
     }
 }
 
