@@ -7,6 +7,7 @@
 //! angles counter-clockwise from +x. `scenes/README.md` documents every field.
 
 mod access_point;
+mod element;
 mod error;
 mod furniture;
 pub mod layout;
@@ -18,6 +19,7 @@ mod validate_layout;
 mod wall;
 
 pub use access_point::{AccessPoint, Band, Bssid, LogicalAp};
+pub use element::Element;
 pub use error::SceneError;
 pub use furniture::{Furniture, FurnitureKind, Repeat, Shape, ShapeKind};
 pub use material::{parse_hex_color, Appearance, Material, RadioLoss, Texture};

@@ -5,9 +5,9 @@
 //! range.
 
 use super::layout::{cuts_at, wall_blocks, Cut, Part};
+use super::Element;
 use super::{Furniture, Scene, SceneError, Shape};
 use crate::geometry::{distance, inside_or_on, point_in_polygon, self_intersection, Rect};
-use crate::world::{describe, Element};
 use std::path::Path;
 
 /// How far a room's vertex or a piece of furniture may reach beyond the outline, in metres
@@ -428,7 +428,7 @@ impl WallFootprints {
             .map(|(_, _, _, part)| {
                 format!(
                     "the piece stands inside {} (it may touch a wall, not reach into it)",
-                    describe(scene, Element::Block(*part))
+                    scene.describe(Element::Block(*part))
                 )
             })
     }

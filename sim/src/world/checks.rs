@@ -2,7 +2,7 @@
 //! hang. Run by [`World::checked`] on a scene that `Scene::parse` accepted (every field in
 //! range), on the world that is then kept.
 
-use super::{describe, World, ROBOT_RADIUS_M};
+use super::{World, ROBOT_RADIUS_M};
 use crate::geometry::{bounds, distance, point_in_polygon};
 use crate::scene::{grid_axis, Scene, SceneError};
 use std::path::Path;
@@ -23,7 +23,7 @@ fn survey_points_fit(world: &World, scene: &Scene, path: &Path) -> Result<(), Sc
     let hits = |p: [f32; 2]| -> Option<String> {
         let hit = world.footprint_hits(p, ROBOT_RADIUS_M);
         let first = *hit.first()?;
-        let mut s = describe(scene, world.solids()[first].element);
+        let mut s = scene.describe(world.solids()[first].element);
         if hit.len() > 1 {
             s += &format!(" and {} more", hit.len() - 1);
         }
@@ -127,7 +127,7 @@ fn aps_hang_free(world: &World, scene: &Scene, path: &Path) -> Result<(), SceneE
                     at[0],
                     at[1],
                     at[2],
-                    describe(scene, c.part)
+                    scene.describe(c.part)
                 ),
             ));
         }

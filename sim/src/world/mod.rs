@@ -34,10 +34,11 @@ mod checks;
 mod flat_bvh;
 mod solid;
 
-pub use solid::{Element, Solid, SolidShape};
+pub use crate::scene::Element;
+pub use solid::{Solid, SolidShape};
 
 use crate::geometry::point_in_polygon;
-use crate::scene::layout::{wall_blocks, Part};
+use crate::scene::layout::wall_blocks;
 use crate::scene::{Furniture, Material, Scene, SceneError, Shape};
 use flat_bvh::{segment_hits_box, FlatBvh};
 use parry3d::bounding_volume::Aabb;
@@ -498,48 +499,6 @@ fn solid_bvh(solids: &[Solid]) -> Bvh {
             )
         }),
     )
-}
-
-/// A person's name for a solid of `scene`: `walls[3] ("W-north")`, `the leaf of doors[2]`,
-/// `furniture[7] ("desks"), copy 5`.
-pub fn describe(scene: &Scene, element: Element) -> String {
-    let named = |list: &str, i: usize, id: Option<&str>| match id {
-        Some(id) => format!("{list}[{i}] (\"{id}\")"),
-        None => format!("{list}[{i}]"),
-    };
-    match element {
-        Element::Block(Part::Wall { wall }) => named(
-            "walls",
-            wall,
-            scene.walls.get(wall).and_then(|w| w.id.as_deref()),
-        ),
-        Element::Block(Part::DoorLeaf { door, open }) => format!(
-            "the {} leaf of {}",
-            if open { "open" } else { "closed" },
-            named(
-                "doors",
-                door,
-                scene.doors.get(door).and_then(|d| d.id.as_deref())
-            )
-        ),
-        Element::Block(Part::Glazing { window }) => format!(
-            "the glazing of {}",
-            named(
-                "windows",
-                window,
-                scene.windows.get(window).and_then(|w| w.id.as_deref())
-            )
-        ),
-        Element::Furniture { furniture, copy } => {
-            let f = scene.furniture.get(furniture);
-            let base = named("furniture", furniture, f.and_then(|f| f.id.as_deref()));
-            if f.is_some_and(|f| f.repeat.is_some()) {
-                format!("{base}, copy {copy}")
-            } else {
-                base
-            }
-        }
-    }
 }
 
 #[cfg(test)]

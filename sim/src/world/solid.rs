@@ -1,21 +1,7 @@
 //! The solids of the world: what each collider is part of, its shape, and the analytic
 //! segment test that radio queries run on it.
 
-use crate::scene::layout::Part;
-
-/// What a solid of the world is part of.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Element {
-    /// A block of the wall layout: a piece of wall, a door leaf or a window's glazing.
-    Block(Part),
-    /// One copy of a piece of furniture.
-    Furniture {
-        /// Index into `Scene::furniture`.
-        furniture: usize,
-        /// Copy of the piece's `repeat` grid, row-major from its first piece (0 when single).
-        copy: usize,
-    },
-}
+use crate::scene::Element;
 
 /// The exact geometry of a solid, in world coordinates (x east, y north, z up, metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
