@@ -20,6 +20,7 @@ pub use training::{PairCount, TrainingSpec};
 use crate::agent::{Place, RobotParams};
 use crate::scene::toml_error;
 use crate::scene::{Scene, SurveyPoint};
+use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -95,6 +96,9 @@ impl Scenario {
         let scene_source = wivi_dataset::io::read_text(&scene_path, crate::scene::MAX_FILE_BYTES)
             .map_err(|m| err("scene", format!("{}: {m}", scene_path.display())))?;
         let scene = Scene::parse(&scene_source, &scene_path)
+            .map_err(|e| err("scene", e.to_string()).with_source(e))?;
+        // The checks that need the scene's world; each day builds its own (`day_scene`).
+        World::checked(&scene, &scene_path)
             .map_err(|e| err("scene", e.to_string()).with_source(e))?;
         let scenario = Scenario {
             seeds: file.seeds.resolve(),
