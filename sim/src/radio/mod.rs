@@ -12,12 +12,12 @@ pub mod changes;
 pub mod drift;
 pub mod fading;
 pub mod noise;
-pub mod params;
 pub mod path_loss;
 pub mod shadowing;
 pub mod sim;
 pub mod stats;
 
+pub use crate::scene::radio as params;
 pub use body::Person;
 pub use card::WifiCard;
 pub use changes::{apply_ap_changes, random_reconfiguration, ApChange, ChangeError};

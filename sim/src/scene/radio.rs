@@ -1,4 +1,5 @@
-//! Propagation parameters of a scene (the `[radio]` table).
+//! Propagation parameters of a scene (the `[radio]` table): part of the scene file, read by
+//! the radio simulator (`crate::radio`, which re-exports them as `radio::params`).
 //!
 //! Each default names its source; `sim/src/radio/README.md` lists them in one table, with the
 //! analysis of the UJI long-term data that gives the day-to-day figures.
