@@ -2,6 +2,7 @@
 //! baselines and metrics, and the dataset format it reads. It never depends on the simulator:
 //! a real robot's recordings in the dataset format work the same.
 
+pub mod bench;
 pub mod dataset;
 pub mod evaluation;
 pub mod features;

@@ -2,6 +2,7 @@
 //! head camera (wgpu, headless) and the TIAGo-like robot that surveys it.
 
 pub mod agent;
+pub mod bench;
 pub mod camera;
 pub mod geometry;
 pub mod people;

@@ -76,7 +76,13 @@ fn main() -> ExitCode {
             };
         }
     };
-    if let Some(n) = cli.threads {
+    // `wivi bench train --threads N` is that benchmark's own setting, in place of the global one.
+    let threads = match &cli.command {
+        Command::Bench(c) => c.process_threads().filter(|&n| n > 0),
+        _ => None,
+    }
+    .or(cli.threads);
+    if let Some(n) = threads {
         if n == 0 {
             eprintln!("wivi: --threads must be at least 1");
             return ExitCode::from(2);

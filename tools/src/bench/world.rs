@@ -1,28 +1,11 @@
-//! Segment queries of the world: every logical AP to every survey point, the radio model's
-//! inner loop.
+//! Segment queries of the world on a pool of threads: sweeps of every logical AP to every
+//! survey point (`wivi_sim::bench::world`), spread over the workers in tasks.
 
+use super::timing::time_runs;
 use anyhow::{Context, Result};
-use std::time::{Duration, Instant};
-use wivi_sim::world::Crossing;
-use wivi_sim::{Scene, World};
-
-/// Receiver (the robot's WiFi antenna) height above the floor for the benchmark, in metres.
-pub const RECEIVER_HEIGHT_M: f32 = 1.0;
-
-/// The segments of one sweep: each logical AP's antenna to each survey point at receiver
-/// height, AP-major.
-pub fn sweep_segments(scene: &Scene) -> Vec<([f32; 3], [f32; 3])> {
-    let points = scene.survey_points();
-    let mut out = Vec::new();
-    for ap in scene.logical_aps() {
-        let phys = &scene.access_points[ap.physical];
-        let a = [phys.at[0], phys.at[1], phys.height_m];
-        for p in &points {
-            out.push((a, [p.at[0], p.at[1], RECEIVER_HEIGHT_M]));
-        }
-    }
-    out
-}
+use std::time::Duration;
+use wivi_sim::bench::world::{crossings, Segment, SEGMENTS_PER_TASK};
+use wivi_sim::World;
 
 /// What one benchmark run measured.
 #[derive(Debug, Clone)]
@@ -56,10 +39,11 @@ impl WorldBench {
     }
 }
 
-/// Runs sweeps of `segments` through `world` on `threads` workers for at least `min_time`.
+/// Runs sweeps of `segments` through `world` on `threads` workers for at least `min_time`
+/// (and one sweep), after one untimed sweep.
 pub fn run(
     world: &World,
-    segments: &[([f32; 3], [f32; 3])],
+    segments: &[Segment],
     threads: usize,
     min_time: Duration,
 ) -> Result<WorldBench> {
@@ -68,42 +52,28 @@ pub fn run(
         .num_threads(threads)
         .build()
         .context("cannot start the benchmark's worker threads")?;
-    // Each worker reuses one crossing buffer for its chunk.
     let sweep = || -> usize {
         segments
-            .par_chunks(256)
-            .map(|chunk| {
-                let mut buf: Vec<Crossing> = Vec::with_capacity(32);
-                let mut n = 0;
-                for &(a, b) in chunk {
-                    world.segment_crossings(a, b, &mut buf);
-                    n += buf.len();
-                }
-                n
-            })
+            .par_chunks(SEGMENTS_PER_TASK)
+            .map(|chunk| crossings(world, chunk))
             .sum()
     };
     let crossings_per_sweep = pool.install(sweep);
-    let start = Instant::now();
-    let mut sweeps = 0;
-    let mut best_sweep_s = f64::INFINITY;
-    while start.elapsed() < min_time || sweeps == 0 {
-        let t = Instant::now();
+    let t = time_runs(min_time, 1, || {
         let n = pool.install(sweep);
-        best_sweep_s = best_sweep_s.min(t.elapsed().as_secs_f64());
         if n != crossings_per_sweep {
             anyhow::bail!(
                 "a sweep found {n} crossings where the first found {crossings_per_sweep}"
             );
         }
-        sweeps += 1;
-    }
+        Ok(())
+    })?;
     Ok(WorldBench {
         segments_per_sweep: segments.len(),
-        sweeps,
+        sweeps: t.runs as usize,
         threads,
-        elapsed_s: start.elapsed().as_secs_f64(),
-        best_sweep_s,
+        elapsed_s: t.wall_s,
+        best_sweep_s: t.best_s,
         crossings_per_sweep,
         solids: world.solids().len(),
     })
@@ -112,31 +82,21 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use wivi_sim::bench::world::sweep_segments;
+    use wivi_sim::Scene;
 
     #[test]
-    fn a_sweep_covers_every_logical_ap_and_survey_point_and_counts_the_same_each_time() {
+    fn a_sweep_counts_the_same_crossings_on_one_and_two_threads_as_one_query_after_another() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../scenes/teaching-building.toml");
         let scene = Scene::load(&path).unwrap();
         let world = World::new(&scene);
         let segments = sweep_segments(&scene);
-        assert_eq!(segments.len(), 58 * scene.survey_points().len());
-        // Segment 0: the first logical AP (AP-01 at 2.7 m) to survey point 0 at 1 m.
-        let ap = &scene.access_points[0];
-        let p = scene.survey_points()[0].at;
-        assert_eq!(segments[0], ([ap.at[0], ap.at[1], 2.7], [p[0], p[1], 1.0]));
         let one = run(&world, &segments, 1, Duration::ZERO).unwrap();
         let two = run(&world, &segments, 2, Duration::ZERO).unwrap();
         assert_eq!(one.crossings_per_sweep, two.crossings_per_sweep);
-        let mut buf = Vec::new();
-        let direct: usize = segments
-            .iter()
-            .map(|&(a, b)| {
-                world.segment_crossings(a, b, &mut buf);
-                buf.len()
-            })
-            .sum();
-        assert_eq!(one.crossings_per_sweep, direct);
-        assert!(direct > segments.len(), "{direct}");
+        assert_eq!(one.crossings_per_sweep, crossings(&world, &segments));
+        assert_eq!((one.sweeps, one.segments_per_sweep), (1, segments.len()));
+        assert!(one.best_queries_per_s() >= one.queries_per_s() * 0.9999);
     }
 }

@@ -1,4 +1,6 @@
-//! `wivi bench`: speed measurements recorded in BENCHMARKS.md.
+//! `wivi bench`: speed measurements recorded in BENCHMARKS.md, a front over the workloads of
+//! `wivi_sim::bench` and `wivi_localizer::bench` (which the crates' Criterion benchmarks time
+//! too; docs/benchmarks.md).
 
 use crate::bench;
 use anyhow::{bail, Result};
@@ -34,6 +36,17 @@ pub enum BenchCmd {
     Train(super::bench_train::TrainArgs),
 }
 
+impl BenchCmd {
+    /// The thread count this benchmark sets for the whole process (`bench train --threads`:
+    /// candle reads it from the environment), which `main` must set before any thread starts.
+    pub fn process_threads(&self) -> Option<usize> {
+        match self {
+            BenchCmd::Train(a) => Some(a.threads),
+            _ => None,
+        }
+    }
+}
+
 /// Runs a benchmark subcommand.
 pub fn run(cmd: BenchCmd) -> Result<()> {
     match cmd {
@@ -55,7 +68,7 @@ pub fn run(cmd: BenchCmd) -> Result<()> {
             }
             let s = Scene::load(&scene)?;
             let world = World::new(&s);
-            let segments = bench::world::sweep_segments(&s);
+            let segments = wivi_sim::bench::world::sweep_segments(&s);
             let r =
                 bench::world::run(&world, &segments, threads, Duration::from_secs_f64(seconds))?;
             println!(

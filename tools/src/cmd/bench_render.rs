@@ -1,11 +1,13 @@
 //! `wivi bench render`: how fast the camera renders, batched and one view at a time.
 
 use super::render::{CameraArgs, LightArg};
+use crate::bench::timing::process_cpu_s;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
-use wivi_sim::camera::{Camera, CameraParams, Conditions, View};
+use wivi_sim::bench::render::{render_batched, survey_views};
+use wivi_sim::camera::{Camera, CameraParams, Conditions};
 use wivi_sim::Scene;
 
 /// Arguments of `wivi bench render`.
@@ -34,6 +36,9 @@ pub struct BenchRenderArgs {
 
 /// Runs the benchmark and prints its figures.
 pub fn run(a: BenchRenderArgs) -> Result<()> {
+    if a.views == 0 {
+        bail!("--views must be at least 1");
+    }
     let scene = Scene::load(&a.scene)?;
     let points = scene.survey_points();
     if points.is_empty() {
@@ -47,17 +52,7 @@ pub fn run(a: BenchRenderArgs) -> Result<()> {
     let mut camera = Camera::new(&scene, params).context("cannot start the camera")?;
     let setup_s = t0.elapsed().as_secs_f64();
     let conditions = Conditions::with_light(a.light.into());
-    // The survey's photos: 100 headings 3.6° apart at every point.
-    let views: Vec<View> = (0..a.views)
-        .map(|i| {
-            let p = &points[(i / 100) % points.len()];
-            View {
-                x: p.at[0],
-                y: p.at[1],
-                yaw_rad: (i % 100) as f32 * 3.6f32.to_radians(),
-            }
-        })
-        .collect();
+    let views = survey_views(&points, a.views);
     let stats = camera.stats();
     println!("adapter: {}", camera.adapter());
     println!(
@@ -77,11 +72,7 @@ pub fn run(a: BenchRenderArgs) -> Result<()> {
     let cap = camera.batch_capacity() as usize;
     let cpu0 = process_cpu_s();
     let t = Instant::now();
-    let mut triangles = 0u64;
-    for chunk in views.chunks(cap) {
-        camera.render(chunk, &conditions)?;
-        triangles += camera.last_triangles();
-    }
+    let triangles = render_batched(&mut camera, &views, &conditions)?;
     let batched_s = t.elapsed().as_secs_f64();
     let cpu_s = process_cpu_s().zip(cpu0).map(|(b, a)| b - a);
     println!(
@@ -117,16 +108,4 @@ pub fn run(a: BenchRenderArgs) -> Result<()> {
         lat.len()
     );
     Ok(())
-}
-
-/// CPU time of this process so far, all threads, user and system, in seconds (Linux:
-/// `/proc/self/stat`, in the kernel's fixed 100 Hz user clock ticks); `None` elsewhere.
-fn process_cpu_s() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    // Fields after the command name (which may hold spaces) start after the last ')'.
-    let rest = stat.rsplit_once(')')?.1;
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    let utime: f64 = fields.get(11)?.parse().ok()?;
-    let stime: f64 = fields.get(12)?.parse().ok()?;
-    Some((utime + stime) / 100.0)
 }

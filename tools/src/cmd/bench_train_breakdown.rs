@@ -2,11 +2,12 @@
 //! shapes, for stock candle and the fast kernels. A backward figure is the time of
 //! `backward()` through the op on a built graph, less that of the same graph without the op.
 
-use super::bench_train::{rate, NetSpec};
+use crate::bench::timing::rate;
 use anyhow::Result;
 use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
 use std::time::Duration;
+use wivi_localizer::bench::lenet::NetSpec;
 use wivi_localizer::nets::lenet::{
     feature_side, CONV1_CHANNELS, CONV2_CHANNELS, HIDDEN, INPUT_SIDE,
 };
@@ -120,7 +121,7 @@ pub fn print(
     ];
     println!(
         "{} (C_in {c}), batch {b}, {threads} threads: milliseconds per op",
-        spec.name
+        spec.name()
     );
     println!("(fast: each conv row is the whole fused stage, conv + bias + ReLU + crop + pool)");
     println!(
