@@ -63,7 +63,7 @@ fn the_radio_benchmark_prints_readings_per_second_alone_and_among_people() {
             .unwrap_or_else(|| panic!("{text}"));
         // Each round is 10 scans of 58 APs at 100 points.
         let readings: u64 = line.split_whitespace().nth(5).unwrap().parse().unwrap();
-        assert!(readings > 0 && readings % 58_000 == 0, "{line}");
+        assert!(readings > 0 && readings.is_multiple_of(58_000), "{line}");
         assert!(line.contains("million RSSI readings per second"), "{line}");
     }
 }
