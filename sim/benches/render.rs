@@ -7,6 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
 use std::path::Path;
+use std::time::Duration;
 use wivi_sim::bench::render::{render_batched, survey_views};
 use wivi_sim::camera::{Camera, CameraParams, Conditions, Light};
 use wivi_sim::Scene;
@@ -25,7 +26,11 @@ fn render(c: &mut Criterion) {
     let conditions = Conditions::with_light(Light::Day);
     let views = survey_views(&scene.survey_points(), VIEWS);
     let mut group = c.benchmark_group("render");
-    group.sample_size(10).sampling_mode(SamplingMode::Flat);
+    // A batch takes about half a second on lavapipe: ten of them, equally long.
+    group
+        .sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .measurement_time(Duration::from_secs(10));
     group.throughput(Throughput::Elements(views.len() as u64));
     group.bench_function("batched/256 per submit", |b| {
         b.iter(|| render_batched(&mut camera, &views, &conditions).expect("render"))
