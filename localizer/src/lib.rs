@@ -3,6 +3,7 @@
 //! [`dataset`], with that crate's [`io`], [`paths`] and [`threads`]) and never depends on the
 //! simulator: a real robot's recordings in the dataset format work the same.
 
+pub mod bench;
 pub use wivi_dataset as dataset;
 pub use wivi_dataset::{io, paths, threads};
 pub mod evaluation;
