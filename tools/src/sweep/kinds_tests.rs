@@ -264,22 +264,6 @@ fn levels_and_points_round_trip_through_json() {
     );
 }
 
-/// A method's figures with only the RMSE and the ≤ 2 m share set.
-fn summary(rmse_m: f64, under_2m: f64) -> Summary {
-    Summary {
-        rmse_m,
-        mae_m: 0.0,
-        std_m: 0.0,
-        mean_m: 0.0,
-        median_m: 0.0,
-        p90_m: 0.0,
-        max_m: 0.0,
-        under_1m: 0.0,
-        under_2m,
-        under_3m: 0.0,
-    }
-}
-
 #[test]
 fn kind_statistics_are_taken_per_level_over_the_seeds() {
     let p = |level, seed_index, rmse, under| KindPoint {
@@ -289,7 +273,10 @@ fn kind_statistics_are_taken_per_level_over_the_seeds() {
         light: Light::Day,
         people: 0,
         n_test: 4,
-        methods: BTreeMap::from([("visual".to_string(), summary(rmse, under))]),
+        methods: BTreeMap::from([(
+            "visual".to_string(),
+            super::super::stats::summary(rmse, under),
+        )]),
     };
     let (day, night) = (Level::Light(Light::Day), Level::Light(Light::Night));
     let pts = [

@@ -53,24 +53,26 @@ pub fn summarize(fractions: &[f32], points: &[SweepPoint]) -> BTreeMap<String, V
     out
 }
 
+/// A method's figures with only the RMSE and the ≤ 2 m share set (for the sweep tests).
+#[cfg(test)]
+pub(super) fn summary(rmse_m: f64, under_2m: f64) -> Summary {
+    Summary {
+        rmse_m,
+        mae_m: 0.0,
+        std_m: 0.0,
+        mean_m: 0.0,
+        median_m: 0.0,
+        p90_m: 0.0,
+        max_m: 0.0,
+        under_1m: 0.0,
+        under_2m,
+        under_3m: 0.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    pub(crate) fn summary(rmse_m: f64, under_2m: f64) -> Summary {
-        Summary {
-            rmse_m,
-            mae_m: 0.0,
-            std_m: 0.0,
-            mean_m: 0.0,
-            median_m: 0.0,
-            p90_m: 0.0,
-            max_m: 0.0,
-            under_1m: 0.0,
-            under_2m,
-            under_3m: 0.0,
-        }
-    }
 
     fn point(fraction: f32, rmse_m: f64) -> SweepPoint {
         SweepPoint {
