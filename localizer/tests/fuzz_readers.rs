@@ -8,15 +8,12 @@
 //! a hang escapes `catch_unwind`); `WIVI_WRITE_FUZZ_SEEDS=1` rewrites the seeds from the
 //! synthetic test datasets.
 
-mod common;
-
 #[path = "../../fuzz/shared/mutate.rs"]
 mod mutate;
 
 #[path = "../../fuzz/shared/localizer_targets.rs"]
 mod targets;
 
-use common::Synth;
 use mutate::{mutate_after, names_file_in_one_line, Rng};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
@@ -24,6 +21,7 @@ use wivi_localizer::dataset::DatasetWriter;
 use wivi_localizer::model::{Model, Network};
 use wivi_localizer::train::{plan, TrainSettings};
 use wivi_localizer::Dataset;
+use wivi_test_support::synthetic::{self, Synth};
 
 fn seeds() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/seeds")
@@ -74,7 +72,7 @@ fn write_seeds() {
     let root = seeds();
     let _ = std::fs::remove_dir_all(root.join("dataset"));
     let _ = std::fs::remove_dir_all(root.join("model"));
-    let data = common::dataset(&synth());
+    let data = synthetic::dataset(&synth());
     let mut w = DatasetWriter::create(&root.join("dataset"), data.manifest.clone()).unwrap();
     for r in &data.records {
         w.write(r).unwrap();

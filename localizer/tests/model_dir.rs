@@ -2,15 +2,13 @@
 //! directories and incompatible datasets are refused with one sentence; AP columns of a query
 //! dataset are aligned to the model's by id.
 
-mod common;
-
-use common::Synth;
 use std::fs;
 use std::path::{Path, PathBuf};
 use wivi_localizer::dataset::{DatasetKind, DEFAULT_NOT_HEARD};
 use wivi_localizer::model::{Model, Network};
 use wivi_localizer::train::{plan, LrSchedule, TrainSettings};
 use wivi_localizer::{Dataset, Likelihoods};
+use wivi_test_support::synthetic::{self, Synth};
 
 fn survey() -> Synth {
     Synth {
@@ -54,7 +52,7 @@ fn untrained(data: &Dataset, settings: &TrainSettings) -> Model {
 }
 
 fn saved(dir: &Path) -> Model {
-    let mut m = untrained(&common::dataset(&survey()), &TrainSettings::default());
+    let mut m = untrained(&synthetic::dataset(&survey()), &TrainSettings::default());
     m.save(dir).unwrap();
     m
 }
@@ -80,7 +78,7 @@ fn a_saved_model_loads_and_predicts_the_same_probabilities() {
     }
     let loaded = Model::load(&dir).unwrap();
     assert_eq!(loaded.config, model.config);
-    let q = common::dataset(&query());
+    let q = synthetic::dataset(&query());
     let a = model.bind(&q.manifest, Path::new("q")).unwrap();
     let b = loaded.bind(&q.manifest, Path::new("q")).unwrap();
     assert!(b.with_photos());
@@ -164,7 +162,7 @@ fn a_model_from_before_the_photo_order_setting_orders_photos_from_east() {
     });
     assert_eq!(old.config.training.photo_order_from_deg, 0.0);
     model.config.training.photo_order_from_deg = 0.0;
-    let q = common::dataset(&query());
+    let q = synthetic::dataset(&query());
     let p = |m: &Model| {
         m.bind(&q.manifest, Path::new("q"))
             .unwrap()
@@ -266,7 +264,7 @@ fn a_dataset_of_other_cells_or_other_photos_is_refused_naming_both() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("model");
     let model = saved(&dir);
-    let mut q = common::dataset(&Synth {
+    let mut q = synthetic::dataset(&Synth {
         cells: 4,
         ..query()
     });
@@ -290,7 +288,7 @@ fn a_dataset_of_other_cells_or_other_photos_is_refused_naming_both() {
         "{e}"
     );
 
-    let q = common::dataset(&Synth {
+    let q = synthetic::dataset(&Synth {
         side: 20,
         ..query()
     });
@@ -303,7 +301,7 @@ fn a_dataset_of_other_cells_or_other_photos_is_refused_naming_both() {
         "{e}"
     );
 
-    let mut q = common::dataset(&query());
+    let mut q = synthetic::dataset(&query());
     for ap in &mut q.manifest.aps {
         ap.push('x');
     }
@@ -316,7 +314,7 @@ fn a_dataset_of_other_cells_or_other_photos_is_refused_naming_both() {
         "{e}"
     );
 
-    let mut q = common::dataset(&query());
+    let mut q = synthetic::dataset(&query());
     q.records[1].rssi = q.records[1].rssi.rows_slice(0, 4);
     let p = model.bind(&q.manifest, Path::new("q")).unwrap();
     let e = p.predict_all(&q.records).unwrap_err().to_string();
@@ -336,8 +334,8 @@ fn p_w(model: &Model, q: &Dataset) -> Vec<Likelihoods> {
 
 #[test]
 fn query_aps_are_aligned_by_id_unknown_ones_ignored_and_missing_ones_not_heard() {
-    let model = untrained(&common::dataset(&survey()), &TrainSettings::default());
-    let q = common::dataset(&query());
+    let model = untrained(&synthetic::dataset(&survey()), &TrainSettings::default());
+    let q = synthetic::dataset(&query());
     let want = p_w(&model, &q);
 
     // Reverse the columns and add an AP the model never saw: same likelihoods.
@@ -398,8 +396,8 @@ fn query_aps_are_aligned_by_id_unknown_ones_ignored_and_missing_ones_not_heard()
 
 #[test]
 fn a_visual_model_on_a_wifi_only_dataset_gives_wifi_likelihoods_only() {
-    let model = untrained(&common::dataset(&survey()), &TrainSettings::default());
-    let q = common::dataset(&Synth {
+    let model = untrained(&synthetic::dataset(&survey()), &TrainSettings::default());
+    let q = synthetic::dataset(&Synth {
         photos: 0,
         ..query()
     });

@@ -2,11 +2,8 @@
 //! from WiFi and from photos; training is reproducible from its seed, resumes after an
 //! interruption with the same result, and refuses data it cannot train on.
 
-mod common;
-
 use candle_core::{DType, Device, Module, Tensor};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
-use common::Synth;
 use std::collections::HashSet;
 use std::fs;
 use std::path::Path;
@@ -19,6 +16,7 @@ use wivi_localizer::train::{
     plan, train, train_into, EpochReport, LrSchedule, Progress, Recipe, Selection, TrainSettings,
 };
 use wivi_localizer::Dataset;
+use wivi_test_support::synthetic::{self, Synth};
 
 #[test]
 fn a_small_lenet_learns_a_separable_toy_problem() {
@@ -132,7 +130,7 @@ fn line_settings(recipe: Recipe, label_spread_m: f64) -> TrainSettings {
 #[test]
 fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
     let survey = line_survey();
-    let data = common::dataset(&survey);
+    let data = synthetic::dataset(&survey);
     // The recipes' augmentation and selection alone: soft targets trade the exact cell of
     // this 12-epoch line of cells 2 m apart for near misses (hit rate 0.75).
     let settings = |recipe| line_settings(recipe, 0.0);
@@ -144,7 +142,7 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
         }
     })
     .unwrap();
-    let q = common::dataset(&Synth {
+    let q = synthetic::dataset(&Synth {
         scans: 10,
         per_cell: 4,
         kind: DatasetKind::Query,
@@ -233,7 +231,7 @@ fn hit_rate(model: &Model, q: &Dataset, pick: fn(&wivi_localizer::Likelihoods) -
 
 #[test]
 fn f_w_learns_cells_from_wifi_and_localizes_new_queries() {
-    let data = common::dataset(&wifi_survey());
+    let data = synthetic::dataset(&wifi_survey());
     let mut epochs = Vec::new();
     let model = train(&data, Path::new("s"), &quick(true), &mut |p| {
         if let Progress::Epoch(e) = p {
@@ -255,7 +253,7 @@ fn f_w_learns_cells_from_wifi_and_localizes_new_queries() {
         .unwrap();
     assert_eq!((r.best_epoch, r.val_loss), (best.epoch, best.val_loss));
     assert_eq!(r.epochs_run, epochs.len());
-    let q = common::dataset(&Synth {
+    let q = synthetic::dataset(&Synth {
         scans: 10,
         per_cell: 4,
         kind: DatasetKind::Query,
@@ -268,7 +266,7 @@ fn f_w_learns_cells_from_wifi_and_localizes_new_queries() {
 
 #[test]
 fn the_three_networks_learn_and_photos_carry_the_visual_ones() {
-    let data = common::dataset(&visual_survey());
+    let data = synthetic::dataset(&visual_survey());
     let model = train(&data, Path::new("s"), &quick(false), &mut silent).unwrap();
     let names: Vec<&str> = model.networks.iter().map(|n| n.kind.name()).collect();
     assert_eq!(names, ["f_w", "f_v", "f_wv"]);
@@ -281,7 +279,7 @@ fn the_three_networks_learn_and_photos_carry_the_visual_ones() {
         );
     }
     // Queries whose WiFi is useless (nothing heard): the photos still find the cell.
-    let mut q = common::dataset(&Synth {
+    let mut q = synthetic::dataset(&Synth {
         scans: 10,
         photos: 4,
         per_cell: 3,
@@ -299,7 +297,7 @@ fn the_three_networks_learn_and_photos_carry_the_visual_ones() {
 #[test]
 fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_them() {
     let tmp = tempfile::tempdir().unwrap();
-    let data = common::dataset(&Synth {
+    let data = synthetic::dataset(&Synth {
         cells: 3,
         scans: 60,
         photos: 8,
@@ -368,7 +366,7 @@ fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_th
 
 #[test]
 fn pairs_come_from_one_point_and_validation_shares_no_scan_or_photo_with_training() {
-    let data = common::dataset(&Synth {
+    let data = synthetic::dataset(&Synth {
         cells: 3,
         scans: 105,
         photos: 20,
@@ -463,7 +461,7 @@ fn pairs_come_from_one_point_and_validation_shares_no_scan_or_photo_with_trainin
 
 #[test]
 fn a_model_keeps_the_most_heard_aps_beyond_max_aps() {
-    let data = common::dataset(&wifi_survey());
+    let data = synthetic::dataset(&wifi_survey());
     let heard = |j: usize| {
         data.records
             .iter()
@@ -502,7 +500,7 @@ fn data_that_cannot_be_trained_on_is_refused_in_one_sentence() {
     let dir = Path::new("data/survey");
     let err =
         |d: &Dataset, s: &TrainSettings| train(d, dir, s, &mut silent).unwrap_err().to_string();
-    let wifi = common::dataset(&wifi_survey());
+    let wifi = synthetic::dataset(&wifi_survey());
     let e = err(&wifi, &quick(false));
     assert!(
         e.contains("data/survey/manifest.json: image: is null: this dataset has no photos"),
@@ -514,7 +512,7 @@ fn data_that_cannot_be_trained_on_is_refused_in_one_sentence() {
     let e = err(&d, &quick(true));
     assert!(e.contains("records.json: records[2].cell: is null"), "{e}");
 
-    let short = common::dataset(&Synth {
+    let short = synthetic::dataset(&Synth {
         scans: 7,
         ..wifi_survey()
     });
@@ -525,7 +523,7 @@ fn data_that_cannot_be_trained_on_is_refused_in_one_sentence() {
     );
     assert!(e.contains("7 scans at most"), "{e}");
 
-    let few = common::dataset(&Synth {
+    let few = synthetic::dataset(&Synth {
         photos: 3,
         ..visual_survey()
     });
@@ -538,7 +536,7 @@ fn data_that_cannot_be_trained_on_is_refused_in_one_sentence() {
 
 #[test]
 fn settings_out_of_range_are_refused_before_training_naming_the_field() {
-    let data = common::dataset(&wifi_survey());
+    let data = synthetic::dataset(&wifi_survey());
     for (edit, field) in [
         (
             (|s: &mut TrainSettings| s.learning_rate = f64::NAN) as fn(&mut TrainSettings),
@@ -586,7 +584,7 @@ fn least_target_entropy(n: usize, spacing_m: f64, spread_m: f64) -> f64 {
 
 #[test]
 fn a_cosine_schedule_anneals_the_rate_after_the_same_warm_up_and_a_constant_one_keeps_it() {
-    let data = common::dataset(&line_survey());
+    let data = synthetic::dataset(&line_survey());
     let run = |schedule| {
         let s = TrainSettings {
             lr_schedule: schedule,
@@ -620,7 +618,7 @@ fn a_cosine_schedule_anneals_the_rate_after_the_same_warm_up_and_a_constant_one_
 #[test]
 fn soft_targets_are_what_the_networks_are_trained_toward() {
     let survey = line_survey();
-    let data = common::dataset(&survey);
+    let data = synthetic::dataset(&survey);
     let last_loss = |spread_m| {
         let s = line_settings(Recipe::Paper, spread_m);
         let mut loss = f64::NAN;
@@ -633,7 +631,7 @@ fn soft_targets_are_what_the_networks_are_trained_toward() {
         assert_eq!(model.config.training.label_spread_m, spread_m);
         loss
     };
-    // Cells 2 m apart (common::dataset): at σ = 2 m every target row holds at least this
+    // Cells 2 m apart (synthetic::dataset): at σ = 2 m every target row holds at least this
     // much entropy, which one-hot training (unperturbed samples) goes well below.
     let floor = least_target_entropy(survey.cells, 2.0, 2.0);
     let (one_hot, soft) = (last_loss(0.0), last_loss(2.0));

@@ -5,29 +5,17 @@
 //! Tolerance 0.01 m: the README rounds to centimetres; ties and the 6 floor-0 scans the
 //! importer skips could move the last digit.
 //!
-//! The data lives outside the repository (`shared/data/uji-longterm` beside the checkout, or
-//! `$WIVI_UJI_ROOT`); without it the test says so and passes.
+//! The data lives outside the repository: `$WIVI_UJI_DIR`, which must hold it, or else
+//! `shared/data/uji-longterm` beside the repository root (`wivi_test_support::uji_dir`);
+//! without either the test says so on the log's standard error and passes.
 
-use std::path::PathBuf;
 use wivi_localizer::evaluation::{evaluate, EvaluationInput};
 use wivi_localizer::import::uji::{self, Split, UjiOptions};
 use wivi_localizer::methods::{parse, Fingerprints};
 
-/// The UJI folder, if this machine has it.
-pub fn uji_root() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("WIVI_UJI_ROOT") {
-        return Some(PathBuf::from(p));
-    }
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    here.ancestors()
-        .map(|a| a.join("shared/data/uji-longterm"))
-        .find(|p| p.join("db").is_dir())
-}
-
 #[test]
 fn knn_on_imported_uji_data_reproduces_the_readme_figures() {
-    let Some(root) = uji_root() else {
-        eprintln!("skipped: the UJI data (shared/data/uji-longterm) is not on this machine");
+    let Some(root) = wivi_test_support::uji_dir_or_skip("uji_knn") else {
         return;
     };
     let opts = |month, split| UjiOptions {

@@ -9,25 +9,16 @@
 //! standardization would leave nothing: every column of a 1×K matrix is constant), the 58
 //! APs heard in the most survey scans (the paper's K = 58; the plan's default of 128 did
 //! worse on month 04 and trains 6 times slower: BENCHMARKS.md), input side K. Errors are
-//! 2-D, floors apart, as in the README's figure.
+//! 2-D, floors apart, as in the README's figure. The data: `$WIVI_UJI_DIR`, or else
+//! `shared/data/uji-longterm` beside the repository root; the test fails without it.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 use wivi_localizer::evaluation::{evaluate, format_table, EvaluationInput};
 use wivi_localizer::features::Standardize;
 use wivi_localizer::import::uji::{self, Split, UjiOptions};
 use wivi_localizer::methods::{parse, Fingerprints};
 use wivi_localizer::train::{train, Progress, Recipe, TrainSettings};
-
-fn uji_root() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("WIVI_UJI_ROOT") {
-        return Some(PathBuf::from(p));
-    }
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .ancestors()
-        .map(|a| a.join("shared/data/uji-longterm"))
-        .find(|p| p.join("db").is_dir())
-}
 
 /// `WIVI_UJI_M`: scans per query M for training and for the test queries (default 1).
 fn scans_per_query_override() -> Option<usize> {
@@ -84,10 +75,7 @@ fn settings() -> TrainSettings {
 #[test]
 #[ignore = "trains a network on the real UJI data: minutes"]
 fn the_wifi_network_on_uji_months_01_and_04() {
-    let Some(root) = uji_root() else {
-        eprintln!("skipped: the UJI data (shared/data/uji-longterm) is not on this machine");
-        return;
-    };
+    let root = wivi_test_support::require_uji_dir();
     let m = scans_per_query_override().unwrap_or(1);
     let opts = |month, split| UjiOptions {
         month,

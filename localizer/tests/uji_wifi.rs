@@ -1,14 +1,14 @@
 //! f_w on real radio: trained on the UJI long-term data of month 01, tested on the test sets
-//! of months 01 and 04 (queries of the first M scans of each test point and set). Slow (a
+//! of months 01 and 04 (queries of M consecutive scans of one test point in one set, as
+//! `wivi_localizer::import::uji` makes them; a point's run shorter than M gives none). Slow (a
 //! minute or more): run with `cargo test --release -p wivi-localizer --test uji_wifi --
 //! --ignored --nocapture`. `UJI_VARIANTS=s:58:10,q:58:10` (the default) picks the variants: standardization
-//! (`s` survey, `q` per query), most APs kept, scans per query M.
+//! (`s` survey, `q` per query), most APs kept, scans per query M. The data: `$WIVI_UJI_DIR`,
+//! or else `shared/data/uji-longterm` beside the repository root; the test fails without it.
 
-mod common;
-
-use common::uji;
 use std::path::Path;
 use wivi_localizer::features::Standardize;
+use wivi_localizer::import::uji::{import, Split, UjiOptions};
 use wivi_localizer::model::Model;
 use wivi_localizer::train::{train, Progress, TrainSettings};
 use wivi_localizer::Dataset;
@@ -45,16 +45,19 @@ fn errors(model: &Model, q: &Dataset) -> (f64, f64, f64) {
 #[test]
 #[ignore = "trains on real data for a minute or more; run by hand"]
 fn f_w_trained_on_month_01_localizes_months_01_and_04() {
-    let Some(root) = uji::root() else {
-        eprintln!("UJI data not found; skipped");
-        return;
+    let root = wivi_test_support::require_uji_dir();
+    let load = |month, split, scans_per_query| {
+        import(
+            &root,
+            &UjiOptions {
+                month,
+                split,
+                scans_per_query,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"))
     };
-    let cells = uji::cells(&root);
-    let survey = uji::dataset(&root, "01", "trn", &cells);
-    let tests = [
-        ("01", uji::dataset(&root, "01", "tst", &cells)),
-        ("04", uji::dataset(&root, "04", "tst", &cells)),
-    ];
+    let survey = load(1, Split::Train, 1);
     let variants: Vec<(Standardize, usize, usize)> = std::env::var("UJI_VARIANTS")
         .ok()
         .map(|v| {
@@ -104,8 +107,11 @@ fn f_w_trained_on_month_01_localizes_months_01_and_04() {
             rate.iter().sum::<f64>() / rate.len() as f64,
             start.elapsed().as_secs_f64()
         );
-        for (month, q) in &tests {
-            let (rmse, mean, floor) = errors(&model, q);
+        for (month, q) in [
+            ("01", load(1, Split::Test, m)),
+            ("04", load(4, Split::Test, m)),
+        ] {
+            let (rmse, mean, floor) = errors(&model, &q);
             print!(
                 " month {month}: RMSE {rmse:.2} m, mean {mean:.2} m, right floor {:.1} % ({} \
                  queries);",
@@ -114,7 +120,7 @@ fn f_w_trained_on_month_01_localizes_months_01_and_04() {
             );
             // The bar: about k-NN's on single scans (README: 2.86 m at month 01), with room
             // for the rounding of other convolution kernels.
-            if standardize == Standardize::Survey && month == &"01" {
+            if standardize == Standardize::Survey && month == "01" {
                 assert!(rmse < 3.5, "RMSE {rmse}");
             }
         }

@@ -1,6 +1,8 @@
 //! The robot: it stops at walls, keeps its speed and turn limits, and follows planned paths
 //! through doorways and across the teaching building.
 
+mod common;
+
 use std::path::Path;
 use wivi_sim::agent::{Drive, Place, Planner, Robot, RobotParams};
 use wivi_sim::{Scene, World};
@@ -174,8 +176,7 @@ fn rooms_resolve_to_a_reachable_spot_and_unknown_rooms_are_named() {
 
 #[test]
 fn the_robot_drives_from_the_entrance_hall_to_room_c112() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/teaching-building.toml");
-    let scene = Scene::load(&path).unwrap();
+    let scene = common::building();
     let mut world = World::new(&scene);
     let params = RobotParams::default();
     let mut planner = planner(&scene);

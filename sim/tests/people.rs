@@ -1,12 +1,12 @@
 //! Walking people: a pure function of time, at walking speed, on the free floor.
 
-use std::path::Path;
+mod common;
+
 use wivi_sim::people::{Crowd, PeopleSpec, PersonAt, PERSON_CLEARANCE_M};
 use wivi_sim::{Scene, World};
 
 fn building() -> (Scene, World) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/teaching-building.toml");
-    let scene = Scene::load(&path).unwrap();
+    let scene = common::building();
     let world = World::new(&scene);
     (scene, world)
 }

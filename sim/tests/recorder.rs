@@ -3,13 +3,13 @@
 
 mod common;
 
-use common::{repo, small_scenario};
 use std::path::Path;
 use wivi_localizer::dataset::{Dataset, DatasetKind};
 use wivi_sim::agent::wrap_angle;
 use wivi_sim::scenario::Scenario;
 use wivi_sim::survey::{nearest_cell, record_survey, record_test, Visibility, SCENARIO_COPY};
 use wivi_sim::World;
+use wivi_test_support::small_scenario;
 
 /// quick.toml with 7 points, 40 scans and 8 photos each.
 fn small(dir: &Path) -> Scenario {
@@ -100,7 +100,7 @@ fn a_survey_and_a_test_day_read_back_with_their_scans_photos_and_poses() {
 
 #[test]
 fn a_photo_can_show_people_in_front_and_behind_glass_but_not_behind_walls_or_the_camera() {
-    let scene = wivi_sim::Scene::load(&repo().join("scenes/teaching-building.toml")).unwrap();
+    let scene = common::building();
     let world = World::new(&scene);
     let mut vis = Visibility::new(&world, 60.0);
     let eye = [10.0, 9.5, 1.25];

@@ -4,7 +4,6 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::Path;
 use wivi_sim::Scene;
 
 /// How many mutants one run tries.
@@ -123,7 +122,7 @@ fn mutate(toks: &[String], rng: &mut ChaCha8Rng) -> String {
 
 #[test]
 fn no_single_token_mutation_of_the_teaching_building_makes_the_loader_panic() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/teaching-building.toml");
+    let path = wivi_test_support::building_toml();
     let text = std::fs::read_to_string(&path).unwrap();
     let toks = tokens(&text);
     assert_eq!(toks.concat(), text, "the tokenizer must give the text back");

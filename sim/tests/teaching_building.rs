@@ -1,19 +1,15 @@
 //! The default scene is the floor the issue asks for: a teaching building with classrooms,
 //! offices, corridors, 58 logical APs and a survey along its halls and corridors.
 
-use std::path::Path;
+mod common;
+
 use wivi_sim::scene::{Band, FurnitureKind, RoomKind};
 use wivi_sim::world::Element;
-use wivi_sim::{Scene, World};
-
-fn scene() -> Scene {
-    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/teaching-building.toml"))
-        .unwrap()
-}
+use wivi_sim::World;
 
 #[test]
 fn it_has_the_rooms_of_a_teaching_building() {
-    let s = scene();
+    let s = common::building();
     let count = |k: RoomKind| s.rooms.iter().filter(|r| r.kind == k).count();
     assert!(count(RoomKind::Classroom) >= 12);
     assert!(count(RoomKind::Corridor) >= 2);
@@ -40,7 +36,7 @@ fn it_has_the_rooms_of_a_teaching_building() {
 
 #[test]
 fn twenty_ceiling_aps_broadcast_58_logical_aps_on_valid_channels() {
-    let s = scene();
+    let s = common::building();
     assert_eq!(s.access_points.len(), 20);
     assert_eq!(s.logical_aps().len(), 58);
     for ap in &s.access_points {
@@ -58,7 +54,7 @@ fn twenty_ceiling_aps_broadcast_58_logical_aps_on_valid_channels() {
 
 #[test]
 fn the_survey_runs_along_halls_and_corridors_every_one_and_a_half_to_two_metres() {
-    let s = scene();
+    let s = common::building();
     let points = s.survey_points();
     assert!((90..=110).contains(&points.len()), "{}", points.len());
     for p in &points {
@@ -78,7 +74,7 @@ fn the_survey_runs_along_halls_and_corridors_every_one_and_a_half_to_two_metres(
 
 #[test]
 fn every_radio_material_in_use_cites_its_source() {
-    let s = scene();
+    let s = common::building();
     let world = World::new(&s);
     for solid in world.solids() {
         let (name, m) = &world.materials()[solid.material];
@@ -92,7 +88,7 @@ fn every_radio_material_in_use_cites_its_source() {
 
 #[test]
 fn corridor_b_east_of_the_cafeteria_is_a_look_alike_stretch_and_corridor_a_west_is_distinctive() {
-    let s = scene();
+    let s = common::building();
     let in_box = |p: [f32; 2], x0: f32, x1: f32, y0: f32, y1: f32| {
         (x0..=x1).contains(&p[0]) && (y0..=y1).contains(&p[1])
     };
@@ -128,7 +124,7 @@ fn the_wings_differ_as_a_real_buildings_do_outside_the_look_alike_stretches() {
     // Corridor A and B are painted differently (wings colour-coded), the west wing's lockers
     // differ from the east wing's, and boards hang only outside the look-alike stretches
     // (scenes/README.md, "Content of the default building against aliasing").
-    let s = scene();
+    let s = common::building();
     let finish = |name: &str| s.room(name).unwrap().wall_finish.clone().unwrap();
     assert_ne!(finish("Corridor A"), finish("Corridor B"));
     let bank = |id: &str| {
@@ -155,7 +151,7 @@ fn the_wings_differ_as_a_real_buildings_do_outside_the_look_alike_stretches() {
 
 #[test]
 fn a_path_from_corridor_a_to_corridor_b_crosses_the_concrete_spine_walls() {
-    let s = scene();
+    let s = common::building();
     let world = World::new(&s);
     let mut out = Vec::new();
     // AP-02 at (20, 9.5, 2.7 m) to a receiver in Corridor B at (20, 20.5, 1 m): through the

@@ -1,5 +1,7 @@
 //! The world built from a small scene: what segments cross, where the robot fits.
 
+mod common;
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;
@@ -279,14 +281,9 @@ fn random_segments(scene: &Scene, n: usize, seed: u64) -> Vec<([f32; 3], [f32; 3
     (0..n).map(|_| (p(), p())).collect()
 }
 
-fn teaching_building() -> Scene {
-    Scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/teaching-building.toml"))
-        .unwrap()
-}
-
 #[test]
 fn segment_queries_find_exactly_what_testing_every_solid_finds() {
-    let scene = teaching_building();
+    let scene = common::building();
     let w = World::new(&scene);
     let mut total = 0;
     for (a, b) in random_segments(&scene, 1500, 11) {
@@ -311,7 +308,7 @@ fn segment_queries_find_exactly_what_testing_every_solid_finds() {
 #[test]
 fn entry_distances_agree_with_rapiers_own_ray_casts() {
     use rapier3d::prelude::{QueryFilter, Ray, Vector};
-    let scene = teaching_building();
+    let scene = common::building();
     let w = World::new(&scene);
     let queries = w
         .physics

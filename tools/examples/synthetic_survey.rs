@@ -5,10 +5,7 @@
 //!
 //! Cells differ in RSSI means (plus noise) and in photo colours and patterns.
 
-#[path = "../../localizer/tests/common/mod.rs"]
-mod common;
-
-use common::Synth;
+use wivi_test_support::synthetic::{self, Synth};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -25,7 +22,7 @@ fn main() {
         side: 58,
         ..Default::default()
     };
-    let d = common::dataset(&s);
+    let d = synthetic::dataset(&s);
     if let Err(e) = d.write(std::path::Path::new(out)) {
         eprintln!("synthetic_survey: {e}");
         std::process::exit(1);

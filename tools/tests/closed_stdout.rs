@@ -3,13 +3,13 @@
 #![cfg(unix)]
 
 mod cli;
-#[path = "../../localizer/tests/common/mod.rs"]
-mod common;
 
-use cli::{repo, wivi};
+use cli::wivi;
 use std::os::fd::{FromRawFd, OwnedFd};
 use std::os::unix::process::ExitStatusExt;
 use std::process::{Command, Stdio};
+use wivi_test_support::building_toml;
+use wivi_test_support::synthetic::{self, Synth};
 
 /// The write end of a pipe whose read end is already closed.
 fn closed_pipe() -> Stdio {
@@ -42,16 +42,12 @@ fn ends_quietly(mut cmd: Command) {
 #[test]
 fn commands_whose_stdout_is_closed_end_by_sigpipe_without_a_panic() {
     let mut scene = wivi();
-    scene
-        .args(["scene", "check"])
-        .arg(repo().join("scenes/teaching-building.toml"));
+    scene.args(["scene", "check"]).arg(building_toml());
     ends_quietly(scene);
 
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("survey");
-    common::dataset(&common::Synth::default())
-        .write(&data)
-        .unwrap();
+    synthetic::dataset(&Synth::default()).write(&data).unwrap();
     let mut check = wivi();
     check.args(["dataset", "check"]).arg(&data);
     ends_quietly(check);

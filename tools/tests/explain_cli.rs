@@ -5,28 +5,16 @@
 
 mod cli;
 
-use cli::{one_line_error, repo, succeed, wivi};
+use cli::{one_line_error, succeed, wivi};
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 use wivi_localizer::evaluation::{EstimatesFile, LikelihoodsFile, VECTORS};
 use wivi_localizer::fusion::argmax;
 use wivi_localizer::model::ModelConfig;
 
-/// The quick run, made once for the tests of this file (kept under the target directory).
+/// The quick run the command-line tests share.
 fn quick_run() -> &'static Path {
-    static RUN: OnceLock<PathBuf> = OnceLock::new();
-    RUN.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("explain-quick");
-        let _ = fs::remove_dir_all(&dir);
-        succeed(
-            wivi()
-                .args(["run", "--quick", "--quiet", "--out"])
-                .arg(&dir)
-                .current_dir(repo()),
-        );
-        dir
-    })
+    &cli::quick_run().dir
 }
 
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> T {

@@ -12,24 +12,10 @@ use serde_json::Value;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
 
-/// `wivi run --quick`, made once for the tests of this file.
+/// The quick run the command-line tests share.
 fn quick_run() -> &'static Path {
-    static RUN: OnceLock<PathBuf> = OnceLock::new();
-    RUN.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap-quick-run");
-        if !dir.join("report/metrics.json").exists() {
-            let _ = fs::remove_dir_all(&dir);
-            succeed(
-                wivi()
-                    .current_dir(repo())
-                    .args(["run", "--quick", "--out"])
-                    .arg(&dir),
-            );
-        }
-        dir
-    })
+    &cli::quick_run().dir
 }
 
 fn python(script: &str, args: &[&Path]) -> String {

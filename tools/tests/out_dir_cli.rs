@@ -3,13 +3,11 @@
 //! sentence naming it, and left as it was; so is an `--out` that overlaps the input.
 
 mod cli;
-#[path = "../../localizer/tests/common/mod.rs"]
-mod common;
 
 use cli::{one_line_error, repo, wivi};
-use common::Synth;
 use std::path::{Path, PathBuf};
 use wivi_localizer::dataset::DatasetKind;
+use wivi_test_support::synthetic::{self, Synth};
 
 /// A small synthetic survey and query dataset under `root`.
 fn datasets(root: &Path) -> (PathBuf, PathBuf) {
@@ -26,8 +24,8 @@ fn datasets(root: &Path) -> (PathBuf, PathBuf) {
         ..survey
     };
     let (s, q) = (root.join("survey"), root.join("query"));
-    common::dataset(&survey).write(&s).unwrap();
-    common::dataset(&query).write(&q).unwrap();
+    synthetic::dataset(&survey).write(&s).unwrap();
+    synthetic::dataset(&query).write(&q).unwrap();
     (s, q)
 }
 

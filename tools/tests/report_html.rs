@@ -8,7 +8,6 @@
 
 mod cli;
 
-use cli::{repo, succeed, wivi};
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, Write};
 use std::os::fd::AsRawFd;
@@ -347,17 +346,9 @@ fn record_photos(dataset: &Path, id: usize) -> Vec<image::RgbImage> {
         .collect()
 }
 
-/// A quick run with its report, made once in the target directory (kept, to look at).
+/// The quick run the command-line tests share, with its report.
 fn quick_run() -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-html-quick");
-    let _ = std::fs::remove_dir_all(&dir);
-    succeed(
-        wivi()
-            .current_dir(repo())
-            .args(["run", "--quick", "--quiet", "--out"])
-            .arg(&dir),
-    );
-    dir
+    cli::quick_run().dir.clone()
 }
 
 /// The main test day of the quick run.

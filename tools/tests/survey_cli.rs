@@ -7,11 +7,9 @@ use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 mod cli;
-#[path = "../../sim/tests/common/mod.rs"]
-mod survey_common;
 
 use cli::{one_line_error, succeed, wivi};
-use survey_common::small_scenario;
+use wivi_test_support::{building_toml, small_scenario};
 
 /// Every file under `dir`, relative path → bytes.
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
@@ -372,9 +370,7 @@ fn a_resume_redoes_a_record_whose_files_were_lost_before_marking_the_dataset_fin
 /// back for edits.
 fn scenario_on_own_scene(dir: &Path) -> (std::path::PathBuf, std::path::PathBuf, String) {
     let small = small_scenario(dir);
-    let scene_text =
-        std::fs::read_to_string(survey_common::repo().join("scenes/teaching-building.toml"))
-            .unwrap();
+    let scene_text = std::fs::read_to_string(building_toml()).unwrap();
     let scene = dir.join("my-scene.toml");
     std::fs::write(&scene, &scene_text).unwrap();
     let text = std::fs::read_to_string(&small).unwrap();

@@ -2,16 +2,13 @@
 //! `metrics.json` lists them all; a WiFi-only model gets the WiFi methods; bad inputs are
 //! refused in one sentence.
 
-#[path = "../../localizer/tests/common/mod.rs"]
-mod common;
-
-use common::Synth;
 use std::path::{Path, PathBuf};
 use wivi::cmd::test::{evaluate_args, TestArgs};
 use wivi_localizer::dataset::DatasetKind;
 use wivi_localizer::methods::default_methods;
 use wivi_localizer::model::{Model, Network};
 use wivi_localizer::train::{plan, TrainSettings};
+use wivi_test_support::synthetic::{self, Synth};
 
 fn survey() -> Synth {
     Synth {
@@ -38,8 +35,8 @@ fn query() -> Synth {
 /// Writes a survey, a query dataset and an untrained model (seeded weights) under `root`;
 /// returns their directories.
 fn fixtures(root: &Path, wifi_only: bool) -> (PathBuf, PathBuf, PathBuf) {
-    let s = common::dataset(&survey());
-    let q = common::dataset(&query());
+    let s = synthetic::dataset(&survey());
+    let q = synthetic::dataset(&query());
     let (sd, qd, md) = (root.join("survey"), root.join("query"), root.join("model"));
     s.write(&sd).unwrap();
     q.write(&qd).unwrap();
@@ -174,7 +171,7 @@ fn knn_refuses_queries_of_another_building_in_the_sentence_a_model_uses() {
     let tmp = tempfile::tempdir().unwrap();
     let (sd, _, md) = fixtures(tmp.path(), true);
     // The same queries with every AP renamed: no AP in common with the survey.
-    let mut renamed = common::dataset(&query());
+    let mut renamed = synthetic::dataset(&query());
     for ap in &mut renamed.manifest.aps {
         ap.push('x');
     }
@@ -199,7 +196,7 @@ fn knn_refuses_queries_of_another_building_in_the_sentence_a_model_uses() {
     );
     assert!(model.ends_with(&what("model")), "{model}");
     // Another building's cells.
-    let other = common::dataset(&Synth {
+    let other = synthetic::dataset(&Synth {
         cells: 4,
         ..query()
     });

@@ -3,13 +3,10 @@
 //! `RAYON_NUM_THREADS` for candle's own matrix products), and refuses bad input in one
 //! sentence.
 
-#[path = "../../localizer/tests/common/mod.rs"]
-mod common;
-
-use common::Synth;
 use std::fs;
 use std::path::Path;
 use std::process::Command;
+use wivi_test_support::synthetic::{self, Synth};
 
 fn wivi(threads: &str, args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_wivi"))
@@ -51,7 +48,7 @@ fn train(data: &Path, out: &Path, threads: &str) -> String {
 fn wivi_train_writes_the_same_model_with_1_and_2_threads() {
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("survey");
-    common::dataset(&Synth {
+    synthetic::dataset(&Synth {
         cells: 3,
         k: 32,
         scans: 60,
@@ -101,7 +98,7 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
     assert!(err.contains("is not a dataset directory"), "{err}");
 
     let data = tmp.path().join("wifi");
-    common::dataset(&Synth::default()).write(&data).unwrap();
+    synthetic::dataset(&Synth::default()).write(&data).unwrap();
     let o = wivi(
         "1",
         &["train", "--data", data.to_str().unwrap(), "--out", "m"],
@@ -113,7 +110,7 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
     );
     // A query dataset is not trained on (a survey relabelled "query" was).
     let queries = tmp.path().join("queries");
-    common::dataset(&Synth {
+    synthetic::dataset(&Synth {
         kind: wivi_localizer::dataset::DatasetKind::Query,
         ..Synth::default()
     })
@@ -249,8 +246,7 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
 #[test]
 fn a_scenario_with_a_bad_train_setting_is_refused_naming_file_and_field() {
     let tmp = tempfile::tempdir().unwrap();
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let text = fs::read_to_string(repo.join("scenarios/quick.toml")).unwrap();
+    let text = fs::read_to_string(wivi_test_support::quick_toml()).unwrap();
     assert!(text.contains("\n[train]\n"));
     for (line, says) in [
         (
@@ -287,7 +283,7 @@ fn a_scenario_with_a_bad_train_setting_is_refused_naming_file_and_field() {
             "train.scan_noise_db: must be at most 30 dB, is 1000000",
         ),
     ] {
-        let path = repo
+        let path = wivi_test_support::repo()
             .join("scenarios")
             .join(format!("bad-train-{}.toml", std::process::id()));
         fs::write(

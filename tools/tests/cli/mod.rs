@@ -1,9 +1,14 @@
-//! What the command-line tests share: the built `wivi`, the repository root, and the two
-//! outcomes a user sees — success, or one clear sentence and exit status 1.
+//! What the command-line tests share: the built `wivi`, the quick run made with it, and the
+//! two outcomes a user sees — success, or one clear sentence and exit status 1. The
+//! repository's files come from `wivi-test-support`.
 #![allow(dead_code)]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
+use std::sync::OnceLock;
+// Not every test binary uses each.
+#[allow(unused_imports)]
+pub use wivi_test_support::{quick_text_with_absolute_scene, repo, QuickRun};
 
 /// The `wivi` binary of this package, with Mesa's `XDG_RUNTIME_DIR` warning silenced.
 pub fn wivi() -> Command {
@@ -12,9 +17,16 @@ pub fn wivi() -> Command {
     c
 }
 
-/// The repository root.
-pub fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+/// `wivi --threads 2 run --quick --quiet` of this package's `wivi`, made once for all the
+/// test binaries that read it (`wivi_test_support::quick_run`): read it, do not write there.
+pub fn quick_run() -> &'static QuickRun {
+    static RUN: OnceLock<QuickRun> = OnceLock::new();
+    RUN.get_or_init(|| {
+        wivi_test_support::quick_run(
+            Path::new(env!("CARGO_BIN_EXE_wivi")),
+            Path::new(env!("CARGO_TARGET_TMPDIR")),
+        )
+    })
 }
 
 /// Runs `cmd`, which must succeed; its output.
@@ -38,15 +50,4 @@ pub fn one_line_error(out: &Output) -> String {
     let lines: Vec<&str> = stderr.lines().filter(|l| l.starts_with("wivi: ")).collect();
     assert_eq!(lines.len(), 1, "{stderr}");
     lines[0].to_string()
-}
-
-/// `scenarios/quick.toml`'s text with its scene path made absolute, for a copy written
-/// outside the repository.
-pub fn quick_text_with_absolute_scene() -> String {
-    let text = std::fs::read_to_string(repo().join("scenarios/quick.toml")).unwrap();
-    let scene = repo().join("scenes/teaching-building.toml");
-    text.replace(
-        "scene = \"../scenes/teaching-building.toml\"",
-        &format!("scene = {:?}", scene.display().to_string()),
-    )
 }

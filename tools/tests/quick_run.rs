@@ -1,14 +1,19 @@
 //! The whole chain on `scenarios/quick.toml` as a user runs it: `wivi run --quick` (the survey
 //! and the test day rendered on lavapipe, the three networks really trained for a few epochs,
 //! every method evaluated, the report), on two threads and on one; a rerun that keeps every
-//! stage; and a sweep on the run's model.
+//! stage; and a sweep on the run's model. The two-thread run is the one the other test
+//! binaries share (`cli::quick_run`); the rerun and the sweep work on a copy of it.
 
+mod cli;
+
+use cli::{quick_run, repo, succeed, wivi};
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
-use wivi_e2e::{json, read, wivi, REPORT_FILES};
+use std::process::Output;
+use wivi_test_support::copy_dir;
 
-/// The `wivi` command line built into this package.
-const EXE: &str = env!("CARGO_BIN_EXE_wivi-e2e-cli");
+/// Files every report holds besides the figures: the metrics, the estimates, the text, the
+/// page.
+const REPORT_FILES: [&str; 4] = ["metrics.json", "estimates.json", "report.md", "report.html"];
 
 /// A fresh run directory under the target directory (kept after the test, to look at).
 fn fresh(name: &str) -> PathBuf {
@@ -17,26 +22,44 @@ fn fresh(name: &str) -> PathBuf {
     dir
 }
 
-/// `wivi --threads N run --quick --out DIR`, which must succeed.
-fn quick_run(dir: &Path, threads: usize) {
-    let t = threads.to_string();
-    let d = dir.to_string_lossy();
-    let r = wivi(
-        Path::new(EXE),
-        &["--threads", &t, "run", "--quick", "--out", &d],
+/// `wivi ARGS` in the repository root (where the scenario paths resolve), with
+/// `RAYON_NUM_THREADS`, `CANDLE_NUM_THREADS` and `LP_NUM_THREADS` removed so that only
+/// `--threads` decides; it must succeed. Its output, standard error as text.
+fn wivi_ok(args: &[&str]) -> (String, String) {
+    let out: Output = succeed(
+        wivi()
+            .args(args)
+            .current_dir(repo())
+            .env_remove("RAYON_NUM_THREADS")
+            .env_remove("CANDLE_NUM_THREADS")
+            .env_remove("LP_NUM_THREADS"),
     );
-    assert!(r.ok, "wivi run failed:\n{}\n{}", r.stdout, r.stderr);
-    assert!(r.stdout.contains("double_layer"), "no table:\n{}", r.stdout);
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
-/// The quick run on two threads, made once and shared by the tests of this file.
+/// The bytes of `dir/name`, or a panic naming the missing file.
+fn read(dir: &Path, name: &str) -> Vec<u8> {
+    std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{}: {e}", dir.join(name).display()))
+}
+
+/// `dir/name` parsed as JSON.
+fn json(dir: &Path, name: &str) -> serde_json::Value {
+    serde_json::from_slice(&read(dir, name))
+        .unwrap_or_else(|e| panic!("{}: not JSON ({e})", dir.join(name).display()))
+}
+
+/// The quick run on two threads, which must have printed each day's table.
 fn two_threads() -> &'static Path {
-    static RUN: OnceLock<PathBuf> = OnceLock::new();
-    RUN.get_or_init(|| {
-        let dir = fresh("e2e-quick-2-threads");
-        quick_run(&dir, 2);
-        dir
-    })
+    let run = quick_run();
+    assert!(
+        run.stdout.contains("double_layer"),
+        "no table:\n{}",
+        run.stdout
+    );
+    &run.dir
 }
 
 #[test]
@@ -103,7 +126,15 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
     );
 
     let one = fresh("e2e-quick-1-thread");
-    quick_run(&one, 1);
+    let (stdout, _) = wivi_ok(&[
+        "--threads",
+        "1",
+        "run",
+        "--quick",
+        "--out",
+        &one.to_string_lossy(),
+    ]);
+    assert!(stdout.contains("double_layer"), "no table:\n{stdout}");
     for f in REPORT_FILES {
         assert!(
             read(&report, f) == read(&one.join("report"), f),
@@ -118,34 +149,27 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
 
 #[test]
 fn a_rerun_keeps_every_stage_and_a_sweep_reuses_the_run_changing_only_the_radio() {
-    let two = two_threads();
+    let two = fresh("e2e-quick-rerun");
+    copy_dir(two_threads(), &two);
     let d = two.to_string_lossy().into_owned();
     let before = read(&two.join("report"), "metrics.json");
-    let r = wivi(
-        Path::new(EXE),
-        &["--threads", "2", "run", "--quick", "--out", &d],
-    );
-    assert!(r.ok, "{}", r.stderr);
+    let (_, stderr) = wivi_ok(&["--threads", "2", "run", "--quick", "--out", &d]);
     for stage in ["survey: kept", "training: kept", "test run day90: kept"] {
-        assert!(r.stderr.contains(stage), "no \"{stage}\" in:\n{}", r.stderr);
+        assert!(stderr.contains(stage), "no \"{stage}\" in:\n{stderr}");
     }
     assert!(read(&two.join("report"), "metrics.json") == before);
 
-    let r = wivi(
-        Path::new(EXE),
-        &[
-            "sweep",
-            "--quick",
-            "--out",
-            &d,
-            "--ap-change",
-            "0,1",
-            "--seeds",
-            "2",
-        ],
-    );
-    assert!(r.ok, "wivi sweep failed:\n{}\n{}", r.stdout, r.stderr);
-    assert!(r.stderr.contains("training: kept"), "{}", r.stderr);
+    let (_, stderr) = wivi_ok(&[
+        "sweep",
+        "--quick",
+        "--out",
+        &d,
+        "--ap-change",
+        "0,1",
+        "--seeds",
+        "2",
+    ]);
+    assert!(stderr.contains("training: kept"), "{stderr}");
     let sweep = two.join("sweep");
     let s = json(&sweep, "sweep.json");
     let img = image::open(sweep.join("sweep.png")).unwrap();

@@ -1,8 +1,6 @@
-//! Small synthetic datasets for the localizer's tests: cells with distinct RSSI means plus
-//! noise, and photos with distinct colour patterns.
-#![allow(dead_code)]
-
-pub mod uji;
+//! Small synthetic datasets for the tests of the localizer and the command line (and the
+//! `synthetic_survey` example): cells with distinct RSSI means plus noise, and photos with
+//! distinct colour patterns. Same [`Synth`], same bytes.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -12,7 +10,9 @@ use wivi_localizer::dataset::*;
 /// What to generate.
 #[derive(Clone, Copy)]
 pub struct Synth {
+    /// Cells (reference points), 2 m apart on a line.
     pub cells: usize,
+    /// Access points.
     pub k: usize,
     /// Scans per record.
     pub scans: usize,
@@ -24,7 +24,9 @@ pub struct Synth {
     pub per_cell: usize,
     /// RSSI noise, ± dB (uniform).
     pub noise_db: i16,
+    /// Survey or query.
     pub kind: DatasetKind,
+    /// Seed of the noise, the photos' headings and the provenance.
     pub seed: u64,
 }
 
@@ -54,10 +56,12 @@ pub fn mean_dbm(c: usize, j: usize) -> Option<i16> {
     }
 }
 
+/// AP `j`'s identifier, a locally administered MAC address.
 pub fn ap_id(j: usize) -> String {
     format!("02:00:00:00:{:02x}:{:02x}", j / 256, j % 256)
 }
 
+/// The manifest of a dataset of `s` with `records` records.
 pub fn manifest(s: &Synth, records: usize) -> Manifest {
     Manifest {
         schema_version: SCHEMA_VERSION,
@@ -112,6 +116,7 @@ fn photo(c: usize, yaw: f64, side: u32, rng: &mut ChaCha8Rng, out: &mut Vec<u8>)
     }
 }
 
+/// The dataset `s` describes: `per_cell` records per cell, record `id` at cell `id % cells`.
 pub fn dataset(s: &Synth) -> Dataset {
     let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
     let n = s.cells * s.per_cell;
