@@ -2,8 +2,11 @@
 //! of months 01 and 04 (queries of M consecutive scans of one test point in one set, as
 //! `wivi_localizer::import::uji` makes them; a point's run shorter than M gives none). Slow (a
 //! minute or more): run with `cargo test --release -p wivi-localizer --test uji_wifi --
-//! --ignored --nocapture`. `UJI_VARIANTS=s:58:10,q:58:10` (the default) picks the variants: standardization
-//! (`s` survey, `q` per query), most APs kept, scans per query M. The data: `$WIVI_UJI_DIR`,
+//! --ignored --nocapture`. `UJI_VARIANTS=s:58:6,q:58:6` (the default) picks the variants:
+//! standardization (`s` survey, `q` per query), most APs kept, scans per query M. M = 6 by
+//! default: a test point's run in a set is 6 or 12 scans, so M = 10 (this test's default
+//! with its own CSV reader, whose queries were all of a point's scans in a set) leaves 10
+//! queries a month, M = 6 about 520. The data: `$WIVI_UJI_DIR`,
 //! or else `shared/data/uji-longterm` beside the repository root; the test fails without it.
 
 use std::path::Path;
@@ -74,8 +77,8 @@ fn f_w_trained_on_month_01_localizes_months_01_and_04() {
                 .collect()
         })
         .unwrap_or(vec![
-            (Standardize::Survey, 58, 10),
-            (Standardize::PerQuery, 58, 10),
+            (Standardize::Survey, 58, 6),
+            (Standardize::PerQuery, 58, 6),
         ]);
     for (standardize, max_aps, m) in variants {
         let mut s = TrainSettings {
