@@ -2,14 +2,13 @@
 //! photographs, how long it takes.
 
 use std::f64::consts::TAU;
-use std::path::Path;
 use wivi_sim::agent::wrap_angle;
 use wivi_sim::scenario::Scenario;
 use wivi_sim::survey::{nearest_cell, plan_survey, plan_test};
 use wivi_sim::World;
 
 fn scenario(name: &str) -> Scenario {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    let dir = wivi_test_support::repo().join("scenarios");
     Scenario::load(&dir.join(name)).unwrap()
 }
 

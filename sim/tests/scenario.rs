@@ -1,13 +1,13 @@
 //! Scenario files: the shipped ones load, and bad input gets one sentence naming the file and
 //! the field.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use wivi_sim::scenario::size::MAX_RUN_MEMORY_BYTES;
 use wivi_sim::scenario::Scenario;
 use wivi_sim::survey::check_scenario;
 
 fn scenarios_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+    wivi_test_support::repo().join("scenarios")
 }
 
 fn quick_text() -> String {
