@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
-/usr/bin/python3 scripts/module-cycles.py
+/usr/bin/python3 scripts/module-cycles.py --self-test
 if cargo tree -p wivi-sim -e normal,build --prefix none | grep -E '^(candle-|wivi-localizer|tokenizers|zip) '; then
     echo "check: wivi-sim depends on the crates above; the simulator must not compile the networks" >&2
     exit 1

@@ -9,15 +9,16 @@ cycle when each reaches the other, counting what their submodules name. A module
 its own descendants or ancestors is not a cycle (a parent re-exports or declares its
 children; children use their parent's items).
 
-Exits 1 and prints each cycle when there is one, 0 otherwise. Usage: module-cycles.py [ROOT]
+Exits 1 and prints each cycle when there is one, 0 otherwise. Usage: module-cycles.py [ROOT];
+`module-cycles.py --self-test` checks the checker on small made-up crates first (CI runs it).
 """
 import os
 import re
 import sys
 from collections import defaultdict
 
-ROOT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..")
-CRATES = ["dataset", "localizer", "sim", "tools"]
+ROOT = os.path.join(os.path.dirname(__file__), "..")
+CRATES = ["dataset", "localizer", "sim", "tools", "test-support"]
 PATH = re.compile(r"\b(crate|super)((?:::[A-Za-z_][A-Za-z0-9_]*)+|::\{)")
 
 
@@ -53,8 +54,8 @@ def targets(mod, is_mod_rs, text, known):
     return out
 
 
-def cycles(crate):
-    src = os.path.join(ROOT, crate, "src")
+def cycles(crate, root=None):
+    src = os.path.join(root or ROOT, crate, "src")
     files = {}
     for d, _, fs in os.walk(src):
         for f in fs:
@@ -113,8 +114,43 @@ def cycles(crate):
     return found
 
 
+def self_test():
+    """The checker finds a cycle through a grandchild and a `super::` path, and none where a
+    parent and its child name each other."""
+    import tempfile
+
+    def tree(files):
+        d = tempfile.mkdtemp()
+        for path, text in files.items():
+            p = os.path.join(d, "c", "src", path)
+            os.makedirs(os.path.dirname(p), exist_ok=True)
+            with open(p, "w", encoding="utf-8") as f:
+                f.write(text)
+        return d
+
+    cyc = tree({
+        "lib.rs": "mod a; mod b;",
+        "a/mod.rs": "mod x; // crate::b in a comment is no dependency",
+        "a/x.rs": "use crate::b::Thing;",
+        "b.rs": "pub struct Thing; fn f() { super::a::g() }",
+    })
+    found = cycles("c", cyc)
+    assert found == ["c: a <-> b"], found
+    ok = tree({
+        "lib.rs": "pub mod a; pub use a::x::Y;",
+        "a/mod.rs": "pub mod x; pub use x::Y; pub fn g() {}",
+        "a/x.rs": "pub struct Y; fn f() { super::g(); crate::a::g() }",
+    })
+    assert cycles("c", ok) == [], cycles("c", ok)
+
+
 def main():
     sys.setrecursionlimit(10000)
+    if sys.argv[1:] == ["--self-test"]:
+        self_test()
+    elif sys.argv[1:]:
+        global ROOT
+        ROOT = sys.argv[1]
     found = [c for crate in CRATES for c in cycles(crate)]
     for c in found:
         print("module cycle in " + c)
