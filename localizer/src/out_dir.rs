@@ -5,9 +5,6 @@
 pub use crate::evaluation::EVALUATION;
 pub use wivi_dataset::out_dir::*;
 
-#[cfg(test)]
-use std::fs;
-
 /// A model: `model.json` once trained, `.partial/plan.json` while training.
 pub const MODEL: OutputKind = OutputKind {
     name: "model",
@@ -24,6 +21,7 @@ pub const MODEL: OutputKind = OutputKind {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs;
 
     #[test]
     fn model_and_evaluation_directories_are_recognised_by_their_marks() {

@@ -78,31 +78,25 @@ pub fn check(spec: &TrainingSpec) -> Result<(), (String, String)> {
             format!("\"{r}\" is not a schedule (schedules: \"cosine\", \"constant\")"),
         );
     }
-    for (field, v, names) in [
-        (
+    if let Some(r) = spec
+        .standardize
+        .as_deref()
+        .filter(|r| named::<Standardize>(r).is_none())
+    {
+        return bad(
             "standardize",
-            &spec.standardize,
-            "\"per_query\", \"survey\"",
-        ),
-        (
+            format!("\"{r}\" is not a choice (choices: \"per_query\", \"survey\")"),
+        );
+    }
+    if let Some(r) = spec
+        .padding
+        .as_deref()
+        .filter(|r| named::<Padding>(r).is_none())
+    {
+        return bad(
             "padding",
-            &spec.padding,
-            "\"zero_rows\", \"zero_before_dft\"",
-        ),
-    ] {
-        let known = match field {
-            "standardize" => v.as_deref().map(|n| named::<Standardize>(n).is_some()),
-            _ => v.as_deref().map(|n| named::<Padding>(n).is_some()),
-        };
-        if known == Some(false) {
-            return bad(
-                field,
-                format!(
-                    "\"{}\" is not a choice (choices: {names})",
-                    v.as_deref().unwrap_or_default()
-                ),
-            );
-        }
+            format!("\"{r}\" is not a choice (choices: \"zero_rows\", \"zero_before_dft\")"),
+        );
     }
     if let Some(PairCount::Word(w)) = &spec.pairs_per_point {
         if w != "all" {
