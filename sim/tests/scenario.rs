@@ -335,3 +335,44 @@ fn a_scene_or_scenario_that_is_a_device_or_a_fifo_is_refused_not_read() {
         format!("{}: is a FIFO, not a regular file", fifo.display())
     );
 }
+
+#[test]
+fn a_cached_scene_is_the_parsed_one_and_an_edited_scene_file_is_read_again() {
+    use wivi_sim::scenario::SceneCache;
+    let tmp = tempfile::tempdir().unwrap();
+    let scene_dir = tmp.path().join("scenes");
+    std::fs::create_dir_all(&scene_dir).unwrap();
+    std::fs::create_dir_all(tmp.path().join("scenarios")).unwrap();
+    let scene_file = scene_dir.join("teaching-building.toml");
+    let original = std::fs::read_to_string(wivi_test_support::building_toml()).unwrap();
+    std::fs::write(&scene_file, &original).unwrap();
+    let path = tmp.path().join("scenarios/quick.toml");
+    let text = quick_text();
+
+    let mut cache = SceneCache::default();
+    let plain = Scenario::parse(&text, &path).unwrap();
+    let first = Scenario::parse_cached(&text, &path, &mut cache).unwrap();
+    let again = Scenario::parse_cached(&text, &path, &mut cache).unwrap();
+    assert_eq!(first.scene, plain.scene);
+    assert_eq!(again.scene, plain.scene);
+    assert_eq!(
+        again.day_scene(&again.file.days[1]).unwrap(),
+        plain.day_scene(&plain.file.days[1]).unwrap()
+    );
+
+    // An AP's power edited in the scene file: the cache must not give the old scene back.
+    let edited = original.replacen("tx_2g4_dbm = 20", "tx_2g4_dbm = -30", 1);
+    assert_ne!(edited, original, "the scene has an AP at 20 dBm to edit");
+    std::fs::write(&scene_file, &edited).unwrap();
+    let changed = Scenario::parse_cached(&text, &path, &mut cache).unwrap();
+    assert_ne!(changed.scene, plain.scene);
+    assert_eq!(changed.scene, Scenario::parse(&text, &path).unwrap().scene);
+
+    // A scene that fails its checks is refused through the cache as without it.
+    let broken = original.replacen("ceiling_height_m = 3.0", "ceiling_height_m = 0.5", 1);
+    assert_ne!(broken, original, "the scene sets its ceiling height");
+    std::fs::write(&scene_file, &broken).unwrap();
+    let cached_error = Scenario::parse_cached(&text, &path, &mut cache).unwrap_err();
+    assert_eq!(cached_error, Scenario::parse(&text, &path).unwrap_err());
+    assert!(cached_error.to_string().contains("scene"), "{cached_error}");
+}

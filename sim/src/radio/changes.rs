@@ -130,6 +130,11 @@ pub fn apply_ap_changes(
     seed: u64,
 ) -> Result<Scene, ChangeError> {
     let mut out = scene.clone();
+    if changes.is_empty() {
+        return Ok(out);
+    }
+    // AP changes move no solid: the scene's world checks every step.
+    let world = World::new(scene);
     for (index, change) in changes.iter().enumerate() {
         let err = |field: &str, message: String| ChangeError {
             index,
@@ -247,9 +252,19 @@ pub fn apply_ap_changes(
                 out.access_points.push(ap.clone());
             }
         }
-        // The scene's own validation (BSSID form and uniqueness, APs outside solids) on the
-        // result of each step, so the error names the change that broke it.
-        revalidate(&out).map_err(|m| err("", m))?;
+        // The scene's own checks of its APs (BSSID form and uniqueness, APs inside the
+        // outline, under the ceiling and outside solids) on the result of each step, so the
+        // error names the change that broke it.
+        world
+            .check_access_points(&out, Path::new("<changed scene>"))
+            .map_err(|e| {
+                let message = if e.field.is_empty() {
+                    e.message
+                } else {
+                    format!("{}: {}", e.field, e.message)
+                };
+                err("", message)
+            })?;
     }
     Ok(out)
 }
@@ -480,24 +495,6 @@ fn fresh_bssid(key: u64, taken: &mut HashSet<String>) -> String {
         }
         h = mix(h);
     }
-}
-
-/// Runs the scene's validation, with the checks that need its world, on a changed scene:
-/// the message of the first problem.
-fn revalidate(scene: &Scene) -> Result<(), String> {
-    let text =
-        toml::to_string(scene).map_err(|e| format!("the changed scene cannot be written ({e})"))?;
-    let path = Path::new("<changed scene>");
-    Scene::parse(&text, path)
-        .and_then(|parsed| World::checked(&parsed, path))
-        .map(|_| ())
-        .map_err(|e| {
-            if e.field.is_empty() {
-                e.message
-            } else {
-                format!("{}: {}", e.field, e.message)
-            }
-        })
 }
 
 #[cfg(test)]

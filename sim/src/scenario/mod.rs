@@ -19,10 +19,10 @@ pub use training::{PairCount, TrainingSpec};
 
 use crate::agent::{Place, RobotParams};
 use crate::scene::toml_error;
-use crate::scene::{Scene, SurveyPoint};
+use crate::scene::{Scene, SceneError, SurveyPoint};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use wivi_dataset::Cell;
 
@@ -56,6 +56,32 @@ pub struct ScenarioFile {
     pub days: Vec<Day>,
 }
 
+/// Scenes parsed and checked by [`Scenario::parse_cached`], one per scene file: a program
+/// that reads many scenarios of one scene (the scenario fuzzer) parses it and builds its
+/// world once. A scene that fails its checks is not kept.
+#[derive(Debug, Default)]
+pub struct SceneCache {
+    scenes: HashMap<PathBuf, (String, Scene)>,
+}
+
+impl SceneCache {
+    /// The scene of `path` whose file holds `source`: the kept one if its bytes are these,
+    /// else parsed and checked with the checks that need its world (each day builds its
+    /// own, [`Scenario::day_scene`]).
+    fn scene(&mut self, path: &Path, source: &str) -> Result<Scene, SceneError> {
+        if let Some((kept, scene)) = self.scenes.get(path) {
+            if kept == source {
+                return Ok(scene.clone());
+            }
+        }
+        let scene = Scene::parse(source, path)?;
+        World::checked(&scene, path)?;
+        self.scenes
+            .insert(path.to_path_buf(), (source.to_string(), scene.clone()));
+        Ok(scene)
+    }
+}
+
 /// A loaded, validated scenario with its scene.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -85,6 +111,16 @@ impl Scenario {
 
     /// Parses and validates scenario TOML; `path` names the source and anchors the scene.
     pub fn parse(source: &str, path: &Path) -> Result<Scenario, ScenarioError> {
+        Scenario::parse_cached(source, path, &mut SceneCache::default())
+    }
+
+    /// [`Scenario::parse`], taking the scene from `cache` when the scene file holds the
+    /// bytes the cache parsed and checked before (the file is read every time).
+    pub fn parse_cached(
+        source: &str,
+        path: &Path,
+        cache: &mut SceneCache,
+    ) -> Result<Scenario, ScenarioError> {
         let file: ScenarioFile =
             toml::from_str(source).map_err(|e| toml_error(path, source, &e))?;
         let err = |field: &str, message: String| ScenarioError::new(path, field, message);
@@ -95,10 +131,8 @@ impl Scenario {
         let scene_path = base.join(&file.scene);
         let scene_source = wivi_dataset::io::read_text(&scene_path, crate::scene::MAX_FILE_BYTES)
             .map_err(|m| err("scene", format!("{}: {m}", scene_path.display())))?;
-        let scene = Scene::parse(&scene_source, &scene_path)
-            .map_err(|e| err("scene", e.to_string()).with_source(e))?;
-        // The checks that need the scene's world; each day builds its own (`day_scene`).
-        World::checked(&scene, &scene_path)
+        let scene = cache
+            .scene(&scene_path, &scene_source)
             .map_err(|e| err("scene", e.to_string()).with_source(e))?;
         let scenario = Scenario {
             seeds: file.seeds.resolve(),

@@ -100,6 +100,13 @@ impl Scene {
         Scene::parse(&text, path)
     }
 
+    /// The checks of [`Scene::parse`] on the access points alone (ids, positions inside the
+    /// outline and under the ceiling, powers, BSSIDs): what a change of the APs alone can
+    /// break in a scene that passed them all.
+    pub fn check_access_points(&self, path: &Path) -> Result<(), SceneError> {
+        validate::access_points(self, path)
+    }
+
     /// Parses and validates scene TOML; `path` names the source in errors. The checks that
     /// need the world built are [`crate::World::checked`]'s.
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {

@@ -334,7 +334,7 @@ fn furniture(scene: &Scene, path: &Path) -> Result<(), SceneError> {
 
 /// Every AP: an id used once, inside the outline and under the ceiling, its powers and its
 /// BSSIDs (well formed, each used once in the scene).
-fn access_points(scene: &Scene, path: &Path) -> Result<(), SceneError> {
+pub(super) fn access_points(scene: &Scene, path: &Path) -> Result<(), SceneError> {
     let err = |field: String, msg: String| Err(SceneError::new(path, field, msg));
     let mut ap_ids = HashSet::new();
     let mut bssids = HashSet::new();

@@ -108,7 +108,7 @@ fn survey_points_fit(world: &World, scene: &Scene, path: &Path) -> Result<(), Sc
 }
 
 /// Every AP hangs in the air, inside no wall, glazing, door leaf or piece of furniture.
-fn aps_hang_free(world: &World, scene: &Scene, path: &Path) -> Result<(), SceneError> {
+pub(super) fn aps_hang_free(world: &World, scene: &Scene, path: &Path) -> Result<(), SceneError> {
     for (i, ap) in scene.access_points.iter().enumerate() {
         let at = [ap.at[0], ap.at[1], ap.height_m];
         // A vertical probe of 2 cm through the antenna: inside a solid, it crosses it.

@@ -142,6 +142,14 @@ impl World {
         Ok(world)
     }
 
+    /// The checks of [`Scene::parse`] and [`World::checked`] that a change of the access
+    /// points alone can fail, on a scene whose walls and furniture are this world's: each
+    /// AP's fields ([`Scene::check_access_points`]) and that it hangs free of every solid.
+    pub fn check_access_points(&self, scene: &Scene, path: &Path) -> Result<(), SceneError> {
+        scene.check_access_points(path)?;
+        checks::aps_hang_free(self, scene, path)
+    }
+
     /// Reads a scene file and builds its world, with every check of [`Scene::load`] and
     /// [`World::checked`].
     pub fn load(path: &Path) -> Result<(Scene, World), SceneError> {

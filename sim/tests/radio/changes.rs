@@ -222,3 +222,50 @@ fn random_moves_land_outside_solids() {
     }
     assert!(moves > 10, "{moves} moves");
 }
+
+#[test]
+fn a_change_the_scene_checks_refuse_names_the_change_and_the_problem() {
+    let scene = hall("", &wall("concrete"), [20.0, 20.0]);
+    let refused = |change: ApChange| {
+        apply_ap_changes(&scene, &[change], 1)
+            .unwrap_err()
+            .to_string()
+    };
+    let into_the_wall = refused(ApChange::Move {
+        ap: "AP-1".into(),
+        to: [50.0, 30.0],
+        height_m: None,
+    });
+    let above_the_ceiling = refused(ApChange::Move {
+        ap: "AP-2".into(),
+        to: [10.0, 10.0],
+        height_m: Some(3.5),
+    });
+    let bssid = |b: &str| {
+        toml::from_str::<wivi_sim::scene::AccessPoint>(&format!(
+            "id = \"AP-4\"\nat = [30, 8]\nbssids = [{{ bssid = \"{b}\", band = \"2.4GHz\" }}]"
+        ))
+        .unwrap()
+    };
+    let a_taken_bssid = refused(ApChange::Add(bssid("00:00:00:00:02:01")));
+    let a_malformed_bssid = refused(ApChange::Add(bssid("00:00:00:00:02")));
+    // The same sentences as when each step's scene was written out, parsed and its world
+    // built again (before the checks were run on the APs alone).
+    assert_eq!(
+        into_the_wall,
+        "aps[0].move: access_points[0] (\"AP-1\").at: AP at [50, 30, 2.7 m high] is inside walls[0]"
+    );
+    assert_eq!(
+        above_the_ceiling,
+        "aps[0].move: access_points[1] (\"AP-2\").height_m: AP at 3.5 m is above the 3 m ceiling"
+    );
+    assert_eq!(
+        a_taken_bssid,
+        "aps[0].add: access_points[3] (\"AP-4\").bssids[0].bssid: duplicate BSSID 00:00:00:00:02:01"
+    );
+    assert_eq!(
+        a_malformed_bssid,
+        "aps[0].add: access_points[3] (\"AP-4\").bssids[0].bssid: \"00:00:00:00:02\" is not a \
+         BSSID of the form aa:bb:cc:dd:ee:ff"
+    );
+}
