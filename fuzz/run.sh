@@ -47,10 +47,15 @@ mkdir -p fuzz/logs
 for t in "${targets[@]}"; do
     seed "$t"
     log=fuzz/logs/$t.log
+    # Scenes up to 16 kB: the checks are the same for a small floor as for the 62 kB teaching
+    # building, which the TOML parser alone would hold to a quarter of the rate
+    # (docs/reliability.md).
+    max_len=131072
+    [ "$t" = scene ] && max_len=16384
     echo "== $t: ${seconds} s"
     status=0
     cargo +nightly fuzz run -s none "$t" "fuzz/corpus/$t" -- \
-        -max_total_time="$seconds" -print_final_stats=1 -max_len=131072 \
+        -max_total_time="$seconds" -print_final_stats=1 -max_len="$max_len" \
         -timeout=10 -rss_limit_mb=4096 >"$log" 2>&1 || status=$?
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
     rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
