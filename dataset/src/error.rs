@@ -55,12 +55,18 @@ impl FileError {
         self
     }
 
-    fn sentence(&self) -> String {
+    /// The sentence without its file: `field: message`, or the message alone when it is
+    /// about the file as a whole (for a caller that names the place itself).
+    pub fn without_file(&self) -> String {
         if self.field.is_empty() {
-            format!("{}: {}", self.file.display(), self.message)
+            self.message.clone()
         } else {
-            format!("{}: {}: {}", self.file.display(), self.field, self.message)
+            format!("{}: {}", self.field, self.message)
         }
+    }
+
+    fn sentence(&self) -> String {
+        format!("{}: {}", self.file.display(), self.without_file())
     }
 }
 
@@ -83,10 +89,12 @@ mod tests {
     fn the_sentence_names_file_and_field_and_the_cause_is_kept() {
         let e = FileError::new(Path::new("d/records.json"), "records[2].cell", "is missing");
         assert_eq!(e.to_string(), "d/records.json: records[2].cell: is missing");
+        assert_eq!(e.without_file(), "records[2].cell: is missing");
         assert!(e.source().is_none());
         let io = std::io::Error::new(std::io::ErrorKind::NotFound, "gone");
         let e = FileError::new(Path::new("m.json"), "", "cannot be read (gone)").with_source(io);
         assert_eq!(e.to_string(), "m.json: cannot be read (gone)");
+        assert_eq!(e.without_file(), "cannot be read (gone)");
         assert_eq!(e.source().map(|s| s.to_string()).as_deref(), Some("gone"));
         assert_eq!(
             e,

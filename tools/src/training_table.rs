@@ -46,57 +46,43 @@ fn named<T: serde::de::DeserializeOwned>(name: &str) -> Option<T> {
 /// The field that is out of range and why, if any (names relative to `[train]`).
 pub fn check(spec: &TrainingSpec) -> Result<(), (String, String)> {
     let bad = |f: &str, m: String| Err((f.to_string(), m));
-    if let Some(r) = spec
-        .recipe
-        .as_deref()
-        .filter(|r| Recipe::from_name(r).is_none())
-    {
-        return bad(
+    // Each named choice: its field, its value, whether a name is one, and what it must be.
+    let choices: [(&str, &Option<String>, fn(&str) -> bool, &str); 5] = [
+        (
             "recipe",
-            format!("\"{r}\" is not a recipe (recipes: \"robust\", \"paper\")"),
-        );
-    }
-    if let Some(r) = spec
-        .selection
-        .as_deref()
-        .filter(|r| Selection::from_name(r).is_none())
-    {
-        return bad(
+            &spec.recipe,
+            |r| Recipe::from_name(r).is_some(),
+            "a recipe (recipes: \"robust\", \"paper\")",
+        ),
+        (
             "selection",
-            format!(
-                "\"{r}\" is not a selection rule (rules: \"val_error\", \"val_loss\", \"last\")"
-            ),
-        );
-    }
-    if let Some(r) = spec
-        .lr_schedule
-        .as_deref()
-        .filter(|r| LrSchedule::from_name(r).is_none())
-    {
-        return bad(
+            &spec.selection,
+            |r| Selection::from_name(r).is_some(),
+            "a selection rule (rules: \"val_error\", \"val_loss\", \"last\")",
+        ),
+        (
             "lr_schedule",
-            format!("\"{r}\" is not a schedule (schedules: \"cosine\", \"constant\")"),
-        );
-    }
-    if let Some(r) = spec
-        .standardize
-        .as_deref()
-        .filter(|r| named::<Standardize>(r).is_none())
-    {
-        return bad(
+            &spec.lr_schedule,
+            |r| LrSchedule::from_name(r).is_some(),
+            "a schedule (schedules: \"cosine\", \"constant\")",
+        ),
+        (
             "standardize",
-            format!("\"{r}\" is not a choice (choices: \"per_query\", \"survey\")"),
-        );
-    }
-    if let Some(r) = spec
-        .padding
-        .as_deref()
-        .filter(|r| named::<Padding>(r).is_none())
-    {
-        return bad(
+            &spec.standardize,
+            |r| named::<Standardize>(r).is_some(),
+            "a choice (choices: \"per_query\", \"survey\")",
+        ),
+        (
             "padding",
-            format!("\"{r}\" is not a choice (choices: \"zero_rows\", \"zero_before_dft\")"),
-        );
+            &spec.padding,
+            |r| named::<Padding>(r).is_some(),
+            "a choice (choices: \"zero_rows\", \"zero_before_dft\")",
+        ),
+    ];
+    for (field, value, known, what) in choices {
+        if let Some(r) = value.as_deref().filter(|r| !known(r)) {
+            return bad(field, format!("\"{r}\" is not {what}"));
+        }
     }
     if let Some(PairCount::Word(w)) = &spec.pairs_per_point {
         if w != "all" {
@@ -268,6 +254,35 @@ mod tests {
         assert_eq!(field("standardize = \"global\""), "standardize");
         assert_eq!(field("padding = \"mirror\""), "padding");
         assert!(toml::from_str::<TrainingSpec>("epoch = 3").is_err());
+    }
+
+    #[test]
+    fn an_unknown_choice_names_the_choices() {
+        let message = |text: &str| check(&toml::from_str(text).unwrap()).unwrap_err().1;
+        for (text, expected) in [
+            (
+                "recipe = \"fast\"",
+                "\"fast\" is not a recipe (recipes: \"robust\", \"paper\")",
+            ),
+            (
+                "selection = \"best\"",
+                "\"best\" is not a selection rule (rules: \"val_error\", \"val_loss\", \"last\")",
+            ),
+            (
+                "lr_schedule = \"step\"",
+                "\"step\" is not a schedule (schedules: \"cosine\", \"constant\")",
+            ),
+            (
+                "standardize = \"global\"",
+                "\"global\" is not a choice (choices: \"per_query\", \"survey\")",
+            ),
+            (
+                "padding = \"mirror\"",
+                "\"mirror\" is not a choice (choices: \"zero_rows\", \"zero_before_dft\")",
+            ),
+        ] {
+            assert_eq!(message(text), expected, "{text}");
+        }
     }
 
     #[test]

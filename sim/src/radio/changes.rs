@@ -257,14 +257,7 @@ pub fn apply_ap_changes(
         // error names the change that broke it.
         world
             .check_access_points(&out, Path::new("<changed scene>"))
-            .map_err(|e| {
-                let message = if e.field.is_empty() {
-                    e.message
-                } else {
-                    format!("{}: {}", e.field, e.message)
-                };
-                err("", message)
-            })?;
+            .map_err(|e| err("", e.without_file()))?;
     }
     Ok(out)
 }
