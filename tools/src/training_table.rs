@@ -43,11 +43,15 @@ fn named<T: serde::de::DeserializeOwned>(name: &str) -> Option<T> {
     toml::Value::String(name.to_string()).try_into().ok()
 }
 
+/// A named choice of the table: its field, its value, whether a name is one of the
+/// choices, and what the value must be (for the sentence).
+type Choice<'a> = (&'a str, &'a Option<String>, fn(&str) -> bool, &'a str);
+
 /// The field that is out of range and why, if any (names relative to `[train]`).
 pub fn check(spec: &TrainingSpec) -> Result<(), (String, String)> {
     let bad = |f: &str, m: String| Err((f.to_string(), m));
     // Each named choice: its field, its value, whether a name is one, and what it must be.
-    let choices: [(&str, &Option<String>, fn(&str) -> bool, &str); 5] = [
+    let choices: [Choice; 5] = [
         (
             "recipe",
             &spec.recipe,
