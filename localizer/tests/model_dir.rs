@@ -140,6 +140,17 @@ fn a_model_from_before_the_label_spread_setting_reads_as_one_hot_training() {
 }
 
 #[test]
+fn a_model_from_before_the_shade_setting_reads_as_trained_without_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    // (The robust recipe's shade is 0, so the model read back is the one saved.)
+    let (model, old) = saved_and_read_without(&tmp.path().join("model"), |m| {
+        assert_eq!(m.config.training.photo_augment.shade, 0.0);
+        "\"shade\": 0.0,".to_string()
+    });
+    assert_eq!(old.config, model.config);
+}
+
+#[test]
 fn a_model_from_before_the_learning_rate_schedule_reads_as_a_constant_rate() {
     let tmp = tempfile::tempdir().unwrap();
     let (mut model, old) = saved_and_read_without(&tmp.path().join("model"), |m| {

@@ -160,6 +160,7 @@ fn apply(spec: &TrainingSpec, base: TrainSettings) -> TrainSettings {
         shift_px: spec.shift_px,
         occlusion: spec.occlusion,
         blur_px: spec.blur_px,
+        shade: spec.shade,
         photo_order_from_deg: spec.photo_order_from_deg,
         viewpoint_m: spec.viewpoint_m,
         label_spread_m: spec.label_spread_m,
@@ -248,6 +249,7 @@ mod tests {
         assert_eq!(field("floor_dbm = 500.0"), "floor_dbm");
         assert_eq!(field("max_aps = 0"), "max_aps");
         assert_eq!(field("blur_px = 1e9"), "blur_px");
+        assert_eq!(field("shade = 1.0"), "shade");
         assert_eq!(field("batch_size = 100000"), "batch_size");
         assert_eq!(field("epochs = 3\nwarmup_epochs = 4"), "warmup_epochs");
         assert_eq!(

@@ -208,6 +208,11 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
             "--blur-px must be at most 8 pixels, is 1000000000",
         ),
         (
+            "--shade",
+            "-0.5",
+            "--shade must be a share in [0, 1), is -0.5",
+        ),
+        (
             "--exposure-stops",
             "1e10",
             "--exposure-stops must be at most 4 stops, is 10000000000",

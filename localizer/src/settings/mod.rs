@@ -276,6 +276,7 @@ impl TrainSettings {
             ("noise", p.noise, UpTo(1.0, " of full scale")),
             ("occlusion", p.occlusion, Share),
             ("blur_px", p.blur_px, UpTo(8.0, " pixels")),
+            ("shade", p.shade, Share),
         ] {
             match range {
                 Share if !(v.is_finite() && (0.0..1.0).contains(&v)) => {

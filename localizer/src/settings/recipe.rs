@@ -208,6 +208,13 @@ pub struct PhotoAugment {
     /// (Absent in a model file: 0.)
     #[serde(default)]
     pub blur_px: f64,
+    /// Probability that a photo gets a window-sized region darkened (a rectangle a sixth to
+    /// a half of the view wide and a quarter to three quarters high, anywhere in it, its
+    /// pixels scaled by a factor drawn in [0.1, 0.6]): daylight through a window or glass
+    /// door that is gone at night, while auto exposure keeps the lit interior where it was.
+    /// (Absent in a model file: 0.)
+    #[serde(default)]
+    pub shade: f64,
     /// Largest displacement of the robot from its surveyed spot, in metres: each sample's
     /// photos are warped as the views from a spot drawn uniformly in a disc of this radius
     /// would look (forward: magnified; sideways: shifted), for a scene at
@@ -227,6 +234,7 @@ impl PhotoAugment {
         shift_px: 0,
         occlusion: 0.0,
         blur_px: 0.0,
+        shade: 0.0,
         viewpoint_m: 0.0,
     };
 
@@ -245,6 +253,13 @@ const OCCLUSION: f64 = 0.0;
 /// pixel `double_layer` lost 0.4–0.5 m on the default scenario's sweep seeds (f_wv trained
 /// worse) for little gain in f_v (BENCHMARKS.md, "Robust learning").
 const BLUR_PX: f64 = 0.0;
+
+/// The robust recipe's shading probability (see [`PhotoAugment::shade`]): none. At 0.3 the
+/// default scenario's night-time sweep seeds lost the errors it was aimed at (the west end
+/// of Corridor A, whose glass exit door goes dark, taken for a place 17 m away), but over
+/// three training seeds f_v got worse at night on two (its mean 4.46 → 4.96 m) and
+/// `double_layer` did not change (0.93 m): BENCHMARKS.md, "Stop 17".
+const SHADE: f64 = 0.0;
 
 /// The robust recipe's largest displacement (see [`PhotoAugment::viewpoint_m`]), in metres:
 /// none. At 0.5 m f_v trained slower (78 % against 91 % training accuracy after the default
@@ -272,6 +287,7 @@ impl Default for PhotoAugment {
             shift_px: 2,
             occlusion: OCCLUSION,
             blur_px: BLUR_PX,
+            shade: SHADE,
             viewpoint_m: VIEWPOINT_M,
         }
     }
@@ -313,6 +329,8 @@ pub struct RecipeOverrides {
     pub occlusion: Option<f64>,
     /// [`PhotoAugment::blur_px`].
     pub blur_px: Option<f64>,
+    /// [`PhotoAugment::shade`].
+    pub shade: Option<f64>,
     /// [`PhotoAugment::viewpoint_m`].
     pub viewpoint_m: Option<f64>,
     /// [`super::TrainSettings::photo_order_from_deg`].
@@ -348,6 +366,7 @@ impl RecipeOverrides {
         set(&mut p.shift_px, self.shift_px);
         set(&mut p.occlusion, self.occlusion);
         set(&mut p.blur_px, self.blur_px);
+        set(&mut p.shade, self.shade);
         set(&mut p.viewpoint_m, self.viewpoint_m);
     }
 }

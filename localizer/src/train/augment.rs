@@ -125,8 +125,9 @@ pub const VIEW_HFOV_DEG: f64 = 60.0;
 /// camera's pitch are off together), one displacement of the robot for all of them (with
 /// `viewpoint_m`: each photo is magnified or shifted sideways as the view from that
 /// displacement would be, for a scene at [`VIEW_DEPTH_M`]; the photos are `count` equal
-/// heading steps apart), then per photo its own exposure, white balance, contrast and
-/// sensor noise (each photo is metered on its own), clamped to [0, 1].
+/// heading steps apart), then per photo its own occlusion, blur and shaded region (with
+/// `occlusion`, `blur_px`, `shade`), exposure, white balance, contrast and sensor noise
+/// (each photo is metered on its own), clamped to [0, 1].
 pub fn perturb_photos(
     planes: &mut [f32],
     side: usize,
@@ -183,6 +184,20 @@ pub fn perturb_photos(
             ];
             (x0, y0, w.min(side), colour)
         });
+        // A window-sized region darkened, shared by the three channels (see
+        // [`PhotoAugment::shade`]).
+        let shaded = (a.shade > 0.0 && rng.uniform() < a.shade).then(|| {
+            let span = |lo: f64, hi: f64, rng: &mut SampleRng| {
+                let n = (((lo + (hi - lo) * rng.uniform()) * side as f64).round() as usize)
+                    .clamp(1, side);
+                let start = (rng.next_u64() % (side - n + 1) as u64) as usize;
+                start..start + n
+            };
+            let cols = span(1.0 / 6.0, 0.5, rng);
+            let rows = span(0.25, 0.75, rng);
+            let factor = (0.1 + 0.5 * rng.uniform()) as f32;
+            (cols, rows, factor)
+        });
         for (c, ch) in photo.chunks_exact_mut(plane).enumerate() {
             if let Some((x0, y0, w, colour)) = patch {
                 for row in ch.chunks_exact_mut(side).skip(y0) {
@@ -197,6 +212,11 @@ pub fn perturb_photos(
             }
             if sigma_px > 0.05 {
                 blur(ch, side, &kernel, scratch);
+            }
+            if let Some((cols, rows, factor)) = &shaded {
+                for row in ch.chunks_exact_mut(side).skip(rows.start).take(rows.len()) {
+                    row[cols.clone()].iter_mut().for_each(|v| *v *= factor);
+                }
             }
             let mean = ch.iter().sum::<f32>() / plane as f32 * gain;
             let sigma = a.noise as f32;
@@ -500,6 +520,62 @@ mod tests {
             &mut Vec::new(),
         );
         assert!(q.iter().all(|&v| v == 0.3));
+    }
+
+    #[test]
+    fn a_shade_darkens_one_window_sized_rectangle_by_one_factor_in_every_channel() {
+        let side = 58;
+        let a = PhotoAugment {
+            shade: 0.999,
+            ..PhotoAugment::NONE
+        };
+        let (mut seen, mut factors) = (0, Vec::new());
+        for key in 0..20 {
+            let mut q: Vec<f32> = (0..3 * side * side)
+                .map(|i| (i % 11) as f32 / 11.0 + 0.05)
+                .collect();
+            let orig = q.clone();
+            perturb_photos(
+                &mut q,
+                side,
+                1,
+                &a,
+                &mut SampleRng::new(key),
+                &mut Vec::new(),
+            );
+            let changed: Vec<usize> = (0..side * side)
+                .filter(|&i| (q[i] - orig[i]).abs() > 1e-5)
+                .collect();
+            if changed.is_empty() {
+                continue;
+            }
+            seen += 1;
+            let (xs, ys): (Vec<usize>, Vec<usize>) =
+                changed.iter().map(|&i| (i % side, i / side)).unzip();
+            let (w, h) = (
+                xs.iter().max().unwrap() - xs.iter().min().unwrap() + 1,
+                ys.iter().max().unwrap() - ys.iter().min().unwrap() + 1,
+            );
+            // A rectangle a sixth to a half of the width, a quarter to three quarters of
+            // the height (rounded to whole pixels).
+            assert_eq!(changed.len(), w * h, "key {key}");
+            assert!((side / 6..=side / 2 + 1).contains(&w), "{w}");
+            assert!((side / 4..=3 * side / 4 + 1).contains(&h), "{h}");
+            // Darkened by one factor in [0.1, 0.6], the same in all three channels; the
+            // structure under it kept (a factor, not a flat patch).
+            let f = q[changed[0]] / orig[changed[0]];
+            assert!((0.1..=0.6).contains(&f), "{f}");
+            for c in 0..3 {
+                let o = c * side * side;
+                assert!(changed
+                    .iter()
+                    .all(|&i| (q[o + i] - f * orig[o + i]).abs() < 1e-5));
+            }
+            factors.push(f);
+        }
+        assert!(seen >= 18, "{seen}");
+        // The factor is drawn per photo, not fixed.
+        assert!(factors.iter().any(|&f| (f - factors[0]).abs() > 0.05));
     }
 
     #[test]

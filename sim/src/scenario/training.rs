@@ -68,6 +68,8 @@ pub struct TrainingSpec {
     pub occlusion: Option<f64>,
     /// Largest Gaussian blur σ of a training photo, in pixels.
     pub blur_px: Option<f64>,
+    /// Probability that a training photo gets a window-sized region darkened, in [0, 1).
+    pub shade: Option<f64>,
     /// Heading in degrees from which a query's photos are ordered for the networks.
     pub photo_order_from_deg: Option<f64>,
     /// Spread of the training targets over the floor, metres (0: the surveyed cell only).

@@ -146,6 +146,10 @@ pub struct TrainArgs {
     /// Largest Gaussian blur σ of a training photo, in pixels [default: robust 0, paper 0].
     #[arg(long)]
     pub blur_px: Option<f64>,
+    /// Probability a training photo gets a window-sized region darkened (daylight gone at
+    /// night) [default: robust 0, paper 0].
+    #[arg(long)]
+    pub shade: Option<f64>,
     /// Heading (degrees from the floor plan's x axis) from which a query's photos are put in
     /// order for the networks [default: robust -45, halfway between the axes; paper 0].
     #[arg(long, allow_hyphen_values = true)]
@@ -267,6 +271,7 @@ impl TrainArgs {
             shift_px: self.shift_px,
             occlusion: self.occlusion,
             blur_px: self.blur_px,
+            shade: self.shade,
             photo_order_from_deg: self.photo_order_from_deg,
             viewpoint_m: self.viewpoint_m,
             label_spread_m: self.label_spread_m,

@@ -279,8 +279,8 @@ fn training_rows(
     };
     let photo = if p.is_active() {
         format!(
-            "exposure σ {} stops, white balance σ {} stops, contrast σ {}, noise σ {}, shifts up to {} px, {:.0}% of photos with a person-sized patch, blur σ up to {} px",
-            p.exposure_stops, p.white_balance_stops, p.contrast, p.noise, p.shift_px, 100.0 * p.occlusion, p.blur_px
+            "exposure σ {} stops, white balance σ {} stops, contrast σ {}, noise σ {}, shifts up to {} px, {:.0}% of photos with a person-sized patch, blur σ up to {} px, {:.0}% with a window-sized region darkened",
+            p.exposure_stops, p.white_balance_stops, p.contrast, p.noise, p.shift_px, 100.0 * p.occlusion, p.blur_px, 100.0 * p.shade
         )
     } else {
         "none".into()
