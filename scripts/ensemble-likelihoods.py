@@ -30,11 +30,15 @@ import numpy as np
 
 def load(runs, day):
     base = os.path.join(runs, day)
-    with open(os.path.join(base, "likelihoods.json")) as f:
-        lik = json.load(f)
-    with open(os.path.join(base, "estimates.json")) as f:
-        est = json.load(f)
-    return lik, est
+    out = []
+    for name in ("likelihoods.json", "estimates.json"):
+        path = os.path.join(base, name)
+        try:
+            with open(path) as f:
+                out.append(json.load(f))
+        except (OSError, ValueError) as e:
+            sys.exit(f"{path}: cannot be read as a `wivi test` output ({e})")
+    return tuple(out)
 
 
 def double_layer(p_w, p_v, p_wv):
@@ -47,6 +51,9 @@ def main(argv):
     runs = argv[1:]
     if len(runs) < 2:
         sys.exit(__doc__.split("\n\n")[1])
+    for r in runs:
+        if not os.path.isdir(r):
+            sys.exit(f"{r}: is not a directory (one `wivi test` output per day is expected in it)")
     days = sorted(set.intersection(*(set(os.listdir(r)) for r in runs)))
     days = [d for d in days if all(os.path.isfile(os.path.join(r, d, "likelihoods.json")) for r in runs)]
     if not days:
@@ -69,7 +76,10 @@ def main(argv):
         ]
         for i, ((_, est), p) in enumerate(zip(outs, vec)):
             ours = double_layer(p["p_w"], p["p_v"], p["p_wv"]).argmax(axis=1)
-            theirs = est["methods"]["double_layer"]["cell"]
+            theirs = est.get("methods", {}).get("double_layer", {}).get("cell")
+            if theirs is None:
+                sys.exit(f"{runs[i]}/{day}/estimates.json: has no double_layer estimates "
+                         "(run `wivi test` with --methods visual,first_layer,double_layer)")
             if list(ours) != theirs:
                 sys.exit(f"{runs[i]}/{day}: this script's double layer differs from wivi's")
             name = os.path.basename(os.path.normpath(runs[i]))
