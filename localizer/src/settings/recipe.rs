@@ -255,10 +255,11 @@ const OCCLUSION: f64 = 0.0;
 const BLUR_PX: f64 = 0.0;
 
 /// The robust recipe's shading probability (see [`PhotoAugment::shade`]): none. At 0.3 the
-/// default scenario's night-time sweep seeds lost the errors it was aimed at (the west end
-/// of Corridor A, whose glass exit door goes dark, taken for a place 17 m away), but over
-/// three training seeds f_v got worse at night on two (its mean 4.46 → 4.96 m) and
-/// `double_layer` did not change (0.93 m): BENCHMARKS.md, "Stop 17".
+/// scenario seed's model lost, on the default scenario's night-time sweep days, the errors
+/// it was aimed at (the west end of Corridor A, whose glass exit door goes dark, taken for
+/// a place 17 m away), but over three training seeds f_v got worse at night on two (its
+/// mean 4.46 → 4.96 m) and
+/// `double_layer` stayed (0.93 / 0.94 m, 0.92 / 0.94 without): BENCHMARKS.md, "Stop 17".
 const SHADE: f64 = 0.0;
 
 /// The robust recipe's largest displacement (see [`PhotoAugment::viewpoint_m`]), in metres:
