@@ -75,7 +75,8 @@ def main(argv):
             for lik, _ in outs
         ]
         for i, ((_, est), p) in enumerate(zip(outs, vec)):
-            ours = double_layer(p["p_w"], p["p_v"], p["p_wv"]).argmax(axis=1)
+            final = double_layer(p["p_w"], p["p_v"], p["p_wv"])
+            ours = final.argmax(axis=1)
             theirs = est.get("methods", {}).get("double_layer", {}).get("cell")
             if theirs is None:
                 sys.exit(f"{runs[i]}/{day}/estimates.json: has no double_layer estimates "
@@ -84,7 +85,7 @@ def main(argv):
                 sys.exit(f"{runs[i]}/{day}: this script's double layer differs from wivi's")
             name = os.path.basename(os.path.normpath(runs[i]))
             for method, q in (("visual", p["p_v"]), ("first_layer", p["p_wv"]),
-                              ("double_layer", double_layer(p["p_w"], p["p_v"], p["p_wv"]))):
+                              ("double_layer", final)):
                 scores.setdefault((group, name, method), []).append(rmse(q))
         mean = {v: sum(p[v] for p in vec) / len(vec) for v in ("p_w", "p_v", "p_wv")}
         first = vec[0]

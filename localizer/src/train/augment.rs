@@ -459,6 +459,43 @@ mod tests {
         assert!(q.iter().all(|&v| (v - q[0]).abs() < 1e-6) && (q[0] - 0.25).abs() > 1e-3);
     }
 
+    /// One photo perturbed once, and the pixels of its first channel that changed (beyond
+    /// rounding: the photometric step runs with gain 1 and contrast 1).
+    struct Perturbed {
+        before: Vec<f32>,
+        after: Vec<f32>,
+        changed: Vec<usize>,
+        /// Top row, width and height of the changed pixels' bounding box.
+        top: usize,
+        width: usize,
+        height: usize,
+    }
+
+    /// A `side × side` photo (a pattern of period `period` in every channel) perturbed by
+    /// `a` with the generator of `key`; `None` if no pixel changed.
+    fn perturbed(a: &PhotoAugment, side: usize, period: usize, key: u64) -> Option<Perturbed> {
+        let before: Vec<f32> = (0..3 * side * side)
+            .map(|i| (i % period) as f32 / period as f32 + 0.05)
+            .collect();
+        let mut after = before.clone();
+        let mut rng = SampleRng::new(key);
+        perturb_photos(&mut after, side, 1, a, &mut rng, &mut Vec::new());
+        let changed: Vec<usize> = (0..side * side)
+            .filter(|&i| (after[i] - before[i]).abs() > 1e-5)
+            .collect();
+        let (xs, ys): (Vec<usize>, Vec<usize>) =
+            changed.iter().map(|&i| (i % side, i / side)).unzip();
+        let (left, top) = (*xs.iter().min()?, *ys.iter().min()?);
+        Some(Perturbed {
+            width: xs.iter().max()? - left + 1,
+            height: ys.iter().max()? - top + 1,
+            top,
+            before,
+            after,
+            changed,
+        })
+    }
+
     #[test]
     fn an_occlusion_is_one_flat_person_sized_patch_standing_on_the_bottom_edge() {
         let side = 58;
@@ -468,36 +505,22 @@ mod tests {
         };
         let mut seen = 0;
         for key in 0..20 {
-            let mut q: Vec<f32> = (0..3 * side * side)
-                .map(|i| (i % 7) as f32 / 7.0 + 0.01)
-                .collect();
-            let orig = q.clone();
-            perturb_photos(
-                &mut q,
-                side,
-                1,
-                &a,
-                &mut SampleRng::new(key),
-                &mut Vec::new(),
-            );
-            // (Beyond rounding: the photometric step runs with gain 1 and contrast 1.)
-            let changed: Vec<usize> = (0..side * side)
-                .filter(|&i| (q[i] - orig[i]).abs() > 1e-5)
-                .collect();
-            if changed.is_empty() {
+            let Some(Perturbed {
+                after: q,
+                changed,
+                top: y0,
+                width: w,
+                height: h,
+                ..
+            }) = perturbed(&a, side, 7, key)
+            else {
                 continue;
-            }
+            };
             seen += 1;
-            let (xs, ys): (Vec<usize>, Vec<usize>) =
-                changed.iter().map(|&i| (i % side, i / side)).unzip();
-            let (w, h) = (
-                xs.iter().max().unwrap() - xs.iter().min().unwrap() + 1,
-                ys.iter().max().unwrap() - ys.iter().min().unwrap() + 1,
-            );
             // A rectangle: every pixel inside changed, standing on the bottom row, taller
             // than wide, a third to all of the height.
             assert_eq!(changed.len(), w * h, "key {key}");
-            assert_eq!(*ys.iter().max().unwrap(), side - 1);
+            assert_eq!(y0 + h, side);
             assert!(h > w && h * 3 >= side && w * 8 >= side, "{w}×{h}");
             // One flat colour per channel, at the same place in every channel.
             for c in 0..3 {
@@ -531,31 +554,18 @@ mod tests {
         };
         let (mut seen, mut factors) = (0, Vec::new());
         for key in 0..20 {
-            let mut q: Vec<f32> = (0..3 * side * side)
-                .map(|i| (i % 11) as f32 / 11.0 + 0.05)
-                .collect();
-            let orig = q.clone();
-            perturb_photos(
-                &mut q,
-                side,
-                1,
-                &a,
-                &mut SampleRng::new(key),
-                &mut Vec::new(),
-            );
-            let changed: Vec<usize> = (0..side * side)
-                .filter(|&i| (q[i] - orig[i]).abs() > 1e-5)
-                .collect();
-            if changed.is_empty() {
+            let Some(Perturbed {
+                before: orig,
+                after: q,
+                changed,
+                width: w,
+                height: h,
+                ..
+            }) = perturbed(&a, side, 11, key)
+            else {
                 continue;
-            }
+            };
             seen += 1;
-            let (xs, ys): (Vec<usize>, Vec<usize>) =
-                changed.iter().map(|&i| (i % side, i / side)).unzip();
-            let (w, h) = (
-                xs.iter().max().unwrap() - xs.iter().min().unwrap() + 1,
-                ys.iter().max().unwrap() - ys.iter().min().unwrap() + 1,
-            );
             // A rectangle a sixth to a half of the width, a quarter to three quarters of
             // the height (rounded to whole pixels).
             assert_eq!(changed.len(), w * h, "key {key}");
