@@ -39,9 +39,11 @@ fn untrained(data: &Dataset, settings: &TrainSettings) -> Model {
         .networks
         .iter()
         .map(|e| {
-            Network::seeded(e.name, photos, config.input_side, config.n_cells, 5)
+            let mut n = Network::seeded(e.name, photos, config.input_side, config.n_cells, 5)
                 .unwrap()
-                .0
+                .0;
+            n.member = e.member;
+            n
         })
         .collect();
     Model {
@@ -137,6 +139,88 @@ fn a_model_from_before_the_label_spread_setting_reads_as_one_hot_training() {
     assert_eq!(old.config.training.label_spread_m, 0.0);
     model.config.training.label_spread_m = 0.0;
     assert_eq!(old.config, model.config);
+}
+
+#[test]
+fn a_model_from_before_ensembles_reads_as_one_f_v_and_one_member_is_written_as_before() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("model");
+    let settings = TrainSettings {
+        visual_members: 1,
+        ..TrainSettings::default()
+    };
+    let mut model = untrained(&synthetic::dataset(&survey()), &settings);
+    model.save(&dir).unwrap();
+    let path = dir.join("model.json");
+    let json = fs::read_to_string(&path).unwrap();
+    // One member of each network: no member field, the files of before.
+    assert!(!json.contains("\"member\""), "{json}");
+    fs::write(&path, json.replace("\"visual_members\": 1,", "")).unwrap();
+    let old = Model::load(&dir).unwrap();
+    assert_eq!(old.config, model.config);
+    assert_eq!(old.config.training.visual_members, 1);
+}
+
+#[test]
+fn an_ensemble_lists_its_members_in_order_each_with_a_file_of_its_own() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("model");
+    let model = saved(&dir);
+    assert_eq!(
+        model.config.training.visual_members, 2,
+        "the robust default"
+    );
+    assert!(dir.join("f_v.1.safetensors").exists());
+    let loaded = Model::load(&dir).unwrap();
+    assert_eq!(loaded.config, model.config);
+    assert_eq!(
+        loaded.networks.iter().map(|n| n.member).collect::<Vec<_>>(),
+        [0, 0, 1, 0]
+    );
+    let path = dir.join("model.json");
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(json["networks"][2]["member"], 1);
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(Edit, &str); 6] = [
+        (
+            |v| v["networks"][2]["member"] = 0.into(),
+            "networks[2].member: f_v member 0 is listed twice",
+        ),
+        (
+            |v| v["networks"][2]["member"] = 3.into(),
+            "networks[2].member: is 3 where the next f_v member is 1 (members are listed in \
+             order from 0)",
+        ),
+        (
+            |v| v["networks"][0]["member"] = 1.into(),
+            "networks[0].member: is 1 for the first f_w listed; it must be 0",
+        ),
+        (
+            |v| v["training"]["visual_members"] = 3.into(),
+            "networks: lists 2 f_v members where training.visual_members is 3",
+        ),
+        (
+            |v| v["training"]["visual_members"] = 0.into(),
+            "training.visual_members: must be at least 1",
+        ),
+        (
+            |v| v["networks"][2]["file"] = "f_v.safetensors".into(),
+            "networks[2].file: \"f_v.safetensors\" is also f_v's: every network has a weights \
+             file of its own",
+        ),
+    ];
+    for (edit, says) in cases {
+        let mut v = json.clone();
+        edit(&mut v);
+        fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+        assert_eq!(load_err(&dir), format!("{}: {says}", path.display()));
+    }
+    // A missing member's weights are named.
+    fs::write(&path, serde_json::to_string_pretty(&json).unwrap()).unwrap();
+    fs::remove_file(dir.join("f_v.1.safetensors")).unwrap();
+    let e = load_err(&dir);
+    assert!(e.contains("f_v.1.safetensors"), "{e}");
 }
 
 #[test]

@@ -294,9 +294,19 @@ fn the_three_networks_learn_and_photos_carry_the_visual_ones() {
     assert!(hits >= 0.9, "f_v hit rate {hits}");
 }
 
-#[test]
-fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_them() {
-    let tmp = tempfile::tempdir().unwrap();
+/// Asserts that `files` are the same bytes in directories `a` and `b`.
+fn assert_same_files(a: &Path, b: &Path, files: &[&str]) {
+    for f in files {
+        assert_eq!(
+            fs::read(a.join(f)).unwrap(),
+            fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}
+
+/// The small visual survey and two-epoch training of the reproducibility tests.
+fn small_visual() -> (Dataset, TrainSettings) {
     let data = synthetic::dataset(&Synth {
         cells: 3,
         scans: 60,
@@ -307,44 +317,71 @@ fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_th
         epochs: 2,
         ..quick(false)
     };
-    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
-    train_into(&data, Path::new("s"), &a, &settings, &mut silent).unwrap();
-    // Interrupt the second run after f_v is done.
+    (data, settings)
+}
+
+/// Trains into `out` until the first member of `net` is done, then stops as a killed run
+/// would (a panic in the progress report).
+fn interrupt_after(data: &Dataset, out: &Path, settings: &TrainSettings, net: &str) {
     let interrupted = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        train_into(&data, Path::new("s"), &b, &settings, &mut |p| {
-            if let Progress::Done { net, .. } = p {
-                if net.name() == "f_v" {
+        train_into(data, Path::new("s"), out, settings, &mut |p| {
+            if let Progress::Done {
+                net: n, member: 0, ..
+            } = p
+            {
+                if n.name() == net {
                     panic!("interrupted");
                 }
             }
         })
     }));
     assert!(interrupted.is_err());
-    assert!(!b.join("model.json").exists() && b.join(".partial/f_v.safetensors").exists());
+    assert!(!out.join("model.json").exists());
+}
+
+/// Trains into `out` to the end; returns each network's name and whether it was taken from
+/// the interrupted run, as `f_v.1 true`.
+fn resume(data: &Dataset, out: &Path, settings: &TrainSettings) -> Vec<String> {
     let mut resumed = Vec::new();
-    train_into(&data, Path::new("s"), &b, &settings, &mut |p| {
+    train_into(data, Path::new("s"), out, settings, &mut |p| {
         if let Progress::Done {
-            net, resumed: r, ..
+            net,
+            member,
+            resumed: r,
+            ..
         } = p
         {
-            resumed.push((net.name(), *r));
+            resumed.push(format!("{} {r}", net.member_name(*member)));
         }
     })
     .unwrap();
-    assert_eq!(resumed, [("f_w", true), ("f_v", true), ("f_wv", false)]);
+    resumed
+}
+
+#[test]
+fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (data, settings) = small_visual();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    train_into(&data, Path::new("s"), &a, &settings, &mut silent).unwrap();
+    // Interrupt the second run after f_v is done.
+    interrupt_after(&data, &b, &settings, "f_v");
+    assert!(b.join(".partial/f_v.safetensors").exists());
+    assert_eq!(
+        resume(&data, &b, &settings),
+        ["f_w true", "f_v true", "f_wv false"]
+    );
     assert!(!b.join(".partial").exists());
-    for f in [
-        "model.json",
-        "f_w.safetensors",
-        "f_v.safetensors",
-        "f_wv.safetensors",
-    ] {
-        assert_eq!(
-            fs::read(a.join(f)).unwrap(),
-            fs::read(b.join(f)).unwrap(),
-            "{f}"
-        );
-    }
+    assert_same_files(
+        &a,
+        &b,
+        &[
+            "model.json",
+            "f_w.safetensors",
+            "f_v.safetensors",
+            "f_wv.safetensors",
+        ],
+    );
     // Another seed, other weights.
     let c = tmp.path().join("c");
     let other = TrainSettings {
@@ -362,6 +399,114 @@ fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_th
         e.to_string().contains("already holds a trained model"),
         "{e}"
     );
+}
+
+#[test]
+fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (data, one) = small_visual();
+    assert_eq!(one.visual_members, 1, "the paper's recipe trains one f_v");
+    let two = TrainSettings {
+        visual_members: 2,
+        ..one.clone()
+    };
+    let (a, b, c) = (
+        tmp.path().join("a"),
+        tmp.path().join("b"),
+        tmp.path().join("c"),
+    );
+    let mut started = Vec::new();
+    train_into(&data, Path::new("s"), &a, &one, &mut silent).unwrap();
+    train_into(&data, Path::new("s"), &b, &two, &mut |p| {
+        if let Progress::Start { net, member, .. } = p {
+            started.push(net.member_name(*member));
+        }
+    })
+    .unwrap();
+    assert_eq!(started, ["f_w", "f_v", "f_v.1", "f_wv"]);
+    // The first member is the one-member model's f_v, byte for byte (as are f_w and f_wv):
+    // adding members changes no other network. The second is another network.
+    assert_same_files(
+        &a,
+        &b,
+        &["f_w.safetensors", "f_v.safetensors", "f_wv.safetensors"],
+    );
+    let member_1 = fs::read(b.join("f_v.1.safetensors")).unwrap();
+    assert_ne!(fs::read(b.join("f_v.safetensors")).unwrap(), member_1);
+    let ensemble = Model::load(&b).unwrap();
+    let listed: Vec<_> = ensemble
+        .config
+        .networks
+        .iter()
+        .map(|n| (n.name.name(), n.member, n.file.as_str()))
+        .collect();
+    assert_eq!(
+        listed,
+        [
+            ("f_w", 0, "f_w.safetensors"),
+            ("f_v", 0, "f_v.safetensors"),
+            ("f_v", 1, "f_v.1.safetensors"),
+            ("f_wv", 0, "f_wv.safetensors"),
+        ]
+    );
+    // Interrupted after the first member, a run resumes to the same bytes.
+    interrupt_after(&data, &c, &two, "f_v");
+    assert_eq!(
+        resume(&data, &c, &two),
+        ["f_w true", "f_v true", "f_v.1 false", "f_wv false"]
+    );
+    assert_same_files(
+        &b,
+        &c,
+        &[
+            "model.json",
+            "f_v.safetensors",
+            "f_v.1.safetensors",
+            "f_wv.safetensors",
+        ],
+    );
+    // p_v is the mean of the members' own (calibrated) outputs; p_w and p_wv are the
+    // networks' as they are.
+    let mut second = ensemble.clone();
+    second.networks.remove(1);
+    second.config.networks.remove(1);
+    second.networks[1].member = 0;
+    second.config.networks[1].member = 0;
+    second.config.training.visual_members = 1;
+    let first = Model::load(&a).unwrap();
+    let q = synthetic::dataset(&Synth {
+        scans: 10,
+        photos: 4,
+        cells: 3,
+        per_cell: 3,
+        kind: DatasetKind::Query,
+        seed: 8,
+        ..visual_survey()
+    });
+    let predict = |m: &Model| {
+        m.bind(&q.manifest, Path::new("q"))
+            .unwrap()
+            .predict_all(&q.records)
+            .unwrap()
+    };
+    let (e, p0, p1) = (predict(&ensemble), predict(&first), predict(&second));
+    let mut apart = 0.0f32;
+    for ((e, p0), p1) in e.iter().zip(&p0).zip(&p1) {
+        assert_eq!((&e.p_w, &e.p_wv), (&p0.p_w, &p0.p_wv));
+        let (v, v0, v1) = (
+            e.p_v.as_ref().unwrap(),
+            p0.p_v.as_ref().unwrap(),
+            p1.p_v.as_ref().unwrap(),
+        );
+        for ((v, v0), v1) in v.iter().zip(v0).zip(v1) {
+            assert!(
+                (v - 0.5 * (v0 + v1)).abs() < 1e-6,
+                "{v} against {v0} and {v1}"
+            );
+            apart = apart.max((v0 - v1).abs());
+        }
+    }
+    assert!(apart > 1e-3, "the two members predict the same ({apart})");
 }
 
 #[test]
@@ -555,6 +700,8 @@ fn settings_out_of_range_are_refused_before_training_naming_the_field() {
         (|s| s.label_spread_m = -1.0, "training.label_spread_m"),
         (|s| s.label_spread_m = f64::NAN, "training.label_spread_m"),
         (|s| s.label_spread_m = 50.0, "training.label_spread_m"),
+        (|s| s.visual_members = 0, "training.visual_members"),
+        (|s| s.visual_members = 9, "training.visual_members"),
     ] {
         let mut s = quick(true);
         edit(&mut s);

@@ -72,7 +72,8 @@ impl TrainBar {
     pub fn update(&mut self, p: &wivi_localizer::train::Progress) {
         use wivi_localizer::train::Progress as P;
         match p {
-            P::Start { net, .. } => {
+            P::Start { net, member, .. } => {
+                let net = net.member_name(*member);
                 let bar = ProgressBar::with_draw_target(
                     None,
                     if self.quiet {
@@ -82,7 +83,7 @@ impl TrainBar {
                     },
                 );
                 let style = ProgressStyle::with_template(&format!(
-                    "{net:<4} {{bar:40}} epoch {{pos}}/{{len}} · {{msg}} · {{elapsed}}"
+                    "{net:<5} {{bar:40}} epoch {{pos}}/{{len}} · {{msg}} · {{elapsed}}"
                 ))
                 .unwrap_or_else(|_| ProgressStyle::default_bar());
                 bar.set_style(style);
@@ -104,6 +105,7 @@ impl TrainBar {
             }
             P::Done {
                 net,
+                member,
                 result,
                 resumed,
             } => {
@@ -120,8 +122,10 @@ impl TrainBar {
                         ""
                     };
                     eprintln!(
-                        "  {net}: kept epoch {} of {}{val}{how}",
-                        result.best_epoch, result.epochs_run
+                        "  {}: kept epoch {} of {}{val}{how}",
+                        net.member_name(*member),
+                        result.best_epoch,
+                        result.epochs_run
                     );
                 }
             }

@@ -164,6 +164,7 @@ fn apply(spec: &TrainingSpec, base: TrainSettings) -> TrainSettings {
         photo_order_from_deg: spec.photo_order_from_deg,
         viewpoint_m: spec.viewpoint_m,
         label_spread_m: spec.label_spread_m,
+        visual_members: spec.visual_members,
     }
     .apply(&mut s);
     s.features.floor_dbm = spec.floor_dbm.unwrap_or(s.features.floor_dbm);
@@ -250,6 +251,8 @@ mod tests {
         assert_eq!(field("max_aps = 0"), "max_aps");
         assert_eq!(field("blur_px = 1e9"), "blur_px");
         assert_eq!(field("shade = 1.0"), "shade");
+        assert_eq!(field("visual_members = 0"), "visual_members");
+        assert_eq!(field("visual_members = 9"), "visual_members");
         assert_eq!(field("batch_size = 100000"), "batch_size");
         assert_eq!(field("epochs = 3\nwarmup_epochs = 4"), "warmup_epochs");
         assert_eq!(

@@ -213,6 +213,16 @@ fn wivi_train_refuses_bad_input_in_one_sentence() {
             "--shade must be a share in [0, 1), is -0.5",
         ),
         (
+            "--visual-members",
+            "0",
+            "--visual-members must be at least 1",
+        ),
+        (
+            "--visual-members",
+            "9",
+            "--visual-members must be at most 8 (each is a whole f_v training), is 9",
+        ),
+        (
             "--exposure-stops",
             "1e10",
             "--exposure-stops must be at most 4 stops, is 10000000000",

@@ -66,12 +66,23 @@ pub struct ModelConfig {
 pub struct NetworkEntry {
     /// Which network.
     pub name: NetKind,
+    /// Which of the network's ensemble members (0-based; `f_v` has
+    /// [`TrainSettings::visual_members`] of them, the others one): members of a network are
+    /// listed in order and their outputs averaged. Absent for the first (and in models from
+    /// before ensembles): 0.
+    #[serde(default, skip_serializing_if = "is_first")]
+    pub member: usize,
     /// Weights file, relative to the model directory.
     pub file: String,
     /// Input channels.
     pub in_channels: usize,
     /// How its training went.
     pub result: TrainResult,
+}
+
+/// Whether `member` is the first one (not written in `model.json`).
+fn is_first(member: &usize) -> bool {
+    *member == 0
 }
 
 /// The outcome of training one network (deterministic: no timings, so that the same inputs
@@ -162,7 +173,7 @@ pub struct SurveyInfo {
 }
 
 impl ModelConfig {
-    /// The network entry for `kind`, if the model has it.
+    /// The (first) network entry for `kind`, if the model has it.
     pub fn network(&self, kind: NetKind) -> Option<&NetworkEntry> {
         self.networks.iter().find(|n| n.name == kind)
     }
@@ -325,10 +336,47 @@ impl ModelConfig {
         if self.network(NetKind::Wifi).is_none() {
             return err("networks", "lacks f_w".into());
         }
+        let visual = self
+            .networks
+            .iter()
+            .filter(|n| n.name == NetKind::Visual)
+            .count();
+        if self.has_photos() && visual != self.training.visual_members {
+            return err(
+                "networks",
+                format!(
+                    "lists {visual} f_v members where training.visual_members is {}",
+                    self.training.visual_members
+                ),
+            );
+        }
         for (i, n) in self.networks.iter().enumerate() {
             let field = format!("networks[{i}]");
-            if self.networks[..i].iter().any(|o| o.name == n.name) {
-                return err(&field, format!("{} is listed twice", n.name));
+            let before = self.networks[..i]
+                .iter()
+                .filter(|o| o.name == n.name)
+                .count();
+            if n.member != before {
+                return err(
+                    &format!("{field}.member"),
+                    if before == 0 {
+                        format!(
+                            "is {} for the first {} listed; it must be 0",
+                            n.member, n.name
+                        )
+                    } else if self.networks[..i]
+                        .iter()
+                        .any(|o| o.name == n.name && o.member == n.member)
+                    {
+                        format!("{} member {} is listed twice", n.name, n.member)
+                    } else {
+                        format!(
+                            "is {} where the next {} member is {before} (members are listed \
+                             in order from 0)",
+                            n.member, n.name
+                        )
+                    },
+                );
             }
             if n.name.uses_photos() && !self.has_photos() {
                 return err(
@@ -354,6 +402,16 @@ impl ModelConfig {
             }
             if let Some((name, why)) = n.result.problem() {
                 return err(&format!("{field}.result.{name}"), why);
+            }
+            if let Some(o) = self.networks[..i].iter().find(|o| o.file == n.file) {
+                return err(
+                    &format!("{field}.file"),
+                    format!(
+                        "\"{}\" is also {}'s: every network has a weights file of its own",
+                        n.file,
+                        o.name.member_name(o.member)
+                    ),
+                );
             }
             // A bare file name: the model directory has no subdirectories.
             if n.file.contains('/') || !crate::paths::stays_inside(&n.file) {

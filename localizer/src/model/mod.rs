@@ -37,6 +37,8 @@ pub const CONFIG_FILE: &str = "model.json";
 pub struct Network {
     /// Which network.
     pub kind: NetKind,
+    /// Which of its ensemble members (0-based; see [`NetworkEntry::member`]).
+    pub member: usize,
     /// The network.
     pub net: LeNet,
     /// Its weights, sorted by name.
@@ -57,7 +59,13 @@ impl Network {
         let (vars, vb) = crate::nets::SeededVarMap::new(seed).builder(&candle_core::Device::Cpu);
         let net = LeNet::new(vb, kind.in_channels(photos), side, n_cells)?;
         let tensors = crate::nets::init::sorted_tensors(&vars);
-        Ok((Network { kind, net, tensors }, vars))
+        let network = Network {
+            kind,
+            member: 0,
+            net,
+            tensors,
+        };
+        Ok((network, vars))
     }
 }
 
@@ -171,6 +179,7 @@ impl Model {
                 )?;
                 Ok(Network {
                     kind: entry.name,
+                    member: entry.member,
                     net,
                     tensors,
                 })
@@ -205,7 +214,7 @@ impl Model {
         Ok(())
     }
 
-    /// The network `kind`, if the model has it.
+    /// The (first) network `kind`, if the model has it.
     pub fn network(&self, kind: NetKind) -> Option<&Network> {
         self.networks.iter().find(|n| n.kind == kind)
     }

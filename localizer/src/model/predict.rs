@@ -91,13 +91,18 @@ impl<'m> Predictor<'m> {
     pub fn predict_all(&self, records: &[Record]) -> Result<Vec<Likelihoods>, ModelError> {
         let c = &self.model.config;
         let mut input = InputBuilder::for_model(c);
-        let kinds: Vec<NetKind> = self
-            .model
-            .networks
-            .iter()
-            .map(|n| n.kind)
-            .filter(|k| self.with_photos || !k.uses_photos())
+        // The networks this dataset feeds, and the kinds of input they take (members of a
+        // network share its input).
+        let used: Vec<usize> = (0..self.model.networks.len())
+            .filter(|&i| self.with_photos || !self.model.networks[i].kind.uses_photos())
             .collect();
+        let mut kinds: Vec<NetKind> = Vec::new();
+        for &i in &used {
+            let k = self.model.networks[i].kind;
+            if !kinds.contains(&k) {
+                kinds.push(k);
+            }
+        }
         let mut out = Vec::with_capacity(records.len());
         let mut scratch = (Vec::new(), Vec::new());
         for chunk in records.chunks(BATCH) {
@@ -108,6 +113,24 @@ impl<'m> Predictor<'m> {
             for (slot, r) in chunk.iter().enumerate() {
                 self.fill(&mut input, r, slot, &kinds, &mut bufs, &mut scratch)?;
             }
+            // Per kind, the sum of its members' outputs and how many they are.
+            let mut sums: Vec<(Vec<Vec<f32>>, usize)> = vec![(Vec::new(), 0); kinds.len()];
+            for &i in &used {
+                let k = kinds
+                    .iter()
+                    .position(|&k| k == self.model.networks[i].kind)
+                    .expect("every used network's kind is listed");
+                let probs = self.forward(i, &bufs[k], chunk.len(), &input)?;
+                let (sum, members) = &mut sums[k];
+                if *members == 0 {
+                    *sum = probs;
+                } else {
+                    for (s, p) in sum.iter_mut().zip(&probs) {
+                        s.iter_mut().zip(p).for_each(|(s, p)| *s += p);
+                    }
+                }
+                *members += 1;
+            }
             let mut per_record: Vec<Likelihoods> = (0..chunk.len())
                 .map(|_| Likelihoods {
                     p_w: Vec::new(),
@@ -115,9 +138,13 @@ impl<'m> Predictor<'m> {
                     p_wv: None,
                 })
                 .collect();
-            for (&k, buf) in kinds.iter().zip(bufs) {
-                let probs = self.forward(k, buf, chunk.len(), &input)?;
-                for (l, p) in per_record.iter_mut().zip(probs) {
+            for (&k, (sum, members)) in kinds.iter().zip(sums) {
+                // An ensemble's likelihood: the mean of its members' (one member: as it is).
+                let scale = 1.0 / members as f32;
+                for (l, mut p) in per_record.iter_mut().zip(sum) {
+                    if members > 1 {
+                        p.iter_mut().for_each(|v| *v *= scale);
+                    }
                     match k {
                         NetKind::Wifi => l.p_w = p,
                         NetKind::Visual => l.p_v = Some(p),
@@ -197,25 +224,22 @@ impl<'m> Predictor<'m> {
         Ok(())
     }
 
-    /// Softmax outputs of network `kind` on a batch of `n` samples.
+    /// Softmax outputs of the model's network `i` on a batch `buf` of `n` samples.
     fn forward(
         &self,
-        kind: NetKind,
-        buf: Vec<f32>,
+        i: usize,
+        buf: &[f32],
         n: usize,
         input: &InputBuilder,
     ) -> Result<Vec<Vec<f32>>, ModelError> {
         let c = &self.model.config;
-        let file = self.model.dir.join(kind.file_name());
-        let net = self
-            .model
-            .network(kind)
-            .ok_or_else(|| ModelError::new(&file, "", "network missing from the model"))?;
+        let net = &self.model.networks[i];
+        let file = self.model.dir.join(net.kind.member_file_name(net.member));
         let side = input.side();
-        let ch = kind.in_channels(c.photos_per_query.unwrap_or(0));
-        let temperature = c.network(kind).map_or(1.0, |e| e.result.temperature());
+        let ch = net.kind.in_channels(c.photos_per_query.unwrap_or(0));
+        let temperature = c.networks.get(i).map_or(1.0, |e| e.result.temperature());
         let run = || -> candle_core::Result<Vec<Vec<f32>>> {
-            let x = Tensor::from_vec(buf, (n, ch, side, side), &Device::Cpu)?;
+            let x = Tensor::from_slice(buf, (n, ch, side, side), &Device::Cpu)?;
             let mut logits = net.net.forward(&x)?;
             // Calibrated networks: softmax(z / T) (train::calibrate).
             if temperature != 1.0 {

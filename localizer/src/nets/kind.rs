@@ -31,7 +31,21 @@ impl NetKind {
 
     /// Weights file in a model directory: `f_w.safetensors`.
     pub fn file_name(self) -> String {
-        format!("{}.safetensors", self.name())
+        self.member_file_name(0)
+    }
+
+    /// Name of ensemble member `member` (0-based) in messages and file names: the network's
+    /// for the first (`f_v`), then `f_v.1`, `f_v.2`…
+    pub fn member_name(self, member: usize) -> String {
+        match member {
+            0 => self.name().to_string(),
+            m => format!("{}.{m}", self.name()),
+        }
+    }
+
+    /// Weights file of ensemble member `member`: `f_v.safetensors`, `f_v.1.safetensors`…
+    pub fn member_file_name(self, member: usize) -> String {
+        format!("{}.safetensors", self.member_name(member))
     }
 
     /// Input channels for `photos` photos per query.

@@ -43,6 +43,14 @@ pub const LABEL_SPREAD_M: f64 = 1.0;
 /// better held-out survey figures and worse sweep days (BENCHMARKS.md, "Stop 14").
 pub const LR_SCHEDULE: LrSchedule = LrSchedule::Constant;
 
+/// The robust recipe's [`TrainSettings::visual_members`]: two `f_v`s of different seeds,
+/// their likelihoods averaged. Chosen on `wivi sweep` days with three training seeds
+/// (BENCHMARKS.md, "Stop 17" and "Stop 18"), never on test days.
+pub const VISUAL_MEMBERS: usize = 2;
+/// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a third of
+/// a default training's time).
+pub const MAX_VISUAL_MEMBERS: usize = 8;
+
 /// Largest [`TrainSettings::label_spread_m`], in metres: beyond a building's corridor width
 /// the targets no longer say where the sample was.
 pub const MAX_LABEL_SPREAD_M: f64 = 10.0;
@@ -127,6 +135,15 @@ pub struct TrainSettings {
     /// like its neighbours. Absent in models from before it existed: 0.
     #[serde(default)]
     pub label_spread_m: f64,
+    /// How many `f_v` networks are trained, each from its own initialization, shuffles and
+    /// perturbations (the same samples), and `p_v` is the mean of their calibrated outputs
+    /// (a deep ensemble: Lakshminarayanan et al., "Simple and scalable predictive uncertainty
+    /// estimation using deep ensembles", NeurIPS 2017). Where `f_v` goes wrong three months
+    /// later depends on its seed more than on any recipe change tried, and averaging seeds
+    /// helped every time (BENCHMARKS.md, "Stop 17"). The paper trains one. Absent in models
+    /// from before it existed: 1.
+    #[serde(default = "one")]
+    pub visual_members: usize,
     /// Side of the network inputs, in pixels; `None`: the photos' side, or for a WiFi-only
     /// model K (at least 16, the smallest side LeNet takes).
     pub input_side: Option<usize>,
@@ -136,6 +153,11 @@ pub struct TrainSettings {
     /// Results do not depend on it, so it is not stored in the model.
     #[serde(skip)]
     pub threads: Option<usize>,
+}
+
+/// One `f_v` (models from before [`TrainSettings::visual_members`]).
+fn one() -> usize {
+    1
 }
 
 impl TrainSettings {
@@ -154,6 +176,7 @@ impl TrainSettings {
                 photo_augment: PhotoAugment::NONE,
                 photo_order_from_deg: 0.0,
                 label_spread_m: 0.0,
+                visual_members: 1,
                 ..TrainSettings::default()
             },
         }
@@ -174,10 +197,20 @@ impl TrainSettings {
             ("max_aps", self.max_aps),
             ("scans_per_query", self.scans_per_query),
             ("photos_per_query", self.photos_per_query),
+            ("visual_members", self.visual_members),
         ] {
             if v == 0 {
                 return bad(name, "must be at least 1".into());
             }
+        }
+        if self.visual_members > MAX_VISUAL_MEMBERS {
+            return bad(
+                "visual_members",
+                format!(
+                    "must be at most {MAX_VISUAL_MEMBERS} (each is a whole f_v training), is {}",
+                    self.visual_members
+                ),
+            );
         }
         if self.pairs_per_point == Some(0) {
             return bad("pairs_per_point", "must be at least 1".into());
@@ -352,6 +385,7 @@ impl Default for TrainSettings {
             photos_per_query: DEFAULT_PHOTOS_PER_QUERY,
             photo_order_from_deg: PHOTO_ORDER_FROM_DEG,
             label_spread_m: LABEL_SPREAD_M,
+            visual_members: VISUAL_MEMBERS,
             input_side: None,
             features: FeatureSettings::default(),
             threads: None,

@@ -338,6 +338,8 @@ pub struct RecipeOverrides {
     pub photo_order_from_deg: Option<f64>,
     /// [`super::TrainSettings::label_spread_m`].
     pub label_spread_m: Option<f64>,
+    /// [`super::TrainSettings::visual_members`].
+    pub visual_members: Option<usize>,
 }
 
 impl RecipeOverrides {
@@ -355,6 +357,7 @@ impl RecipeOverrides {
         set(&mut s.lr_schedule, self.lr_schedule);
         set(&mut s.photo_order_from_deg, self.photo_order_from_deg);
         set(&mut s.label_spread_m, self.label_spread_m);
+        set(&mut s.visual_members, self.visual_members);
         let (w, p) = (&mut s.wifi_augment, &mut s.photo_augment);
         set(&mut w.ap_vanish_max, self.ap_vanish_max);
         set(&mut w.ap_offset_db, self.ap_offset_db);

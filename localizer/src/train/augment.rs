@@ -317,16 +317,22 @@ impl View {
     }
 }
 
-/// Shifts one `side × side` plane by (`dx`, `dy`) pixels, repeating the edge pixels.
+/// Shifts one `side × side` plane by (`dx`, `dy`) pixels, repeating the edge pixels: row
+/// by row, the source row's run copied whole and its edge pixel repeated over the rest.
 fn shift(ch: &mut [f32], side: usize, dx: isize, dy: isize, scratch: &mut Vec<f32>) {
     scratch.clear();
     scratch.extend_from_slice(ch);
     let last = side as isize - 1;
-    for y in 0..side {
+    let d = dx.unsigned_abs().min(side);
+    for (y, dst) in ch.chunks_exact_mut(side).enumerate() {
         let sy = (y as isize - dy).clamp(0, last) as usize;
-        for x in 0..side {
-            let sx = (x as isize - dx).clamp(0, last) as usize;
-            ch[y * side + x] = scratch[sy * side + sx];
+        let src = &scratch[sy * side..(sy + 1) * side];
+        if dx >= 0 {
+            dst[..d].fill(src[0]);
+            dst[d..].copy_from_slice(&src[..side - d]);
+        } else {
+            dst[..side - d].copy_from_slice(&src[d..]);
+            dst[side - d..].fill(src[side - 1]);
         }
     }
 }
@@ -419,6 +425,27 @@ mod tests {
             &mut SampleRng::new(1),
         );
         assert_eq!(v, before);
+    }
+
+    #[test]
+    fn a_shift_repeats_the_edge_pixels_for_every_offset() {
+        let side = 7;
+        let orig: Vec<f32> = (0..side * side).map(|i| i as f32).collect();
+        let mut scratch = Vec::new();
+        for dy in -8..=8isize {
+            for dx in -8..=8isize {
+                let mut ch = orig.clone();
+                shift(&mut ch, side, dx, dy, &mut scratch);
+                let last = side as isize - 1;
+                for y in 0..side {
+                    for x in 0..side {
+                        let sy = (y as isize - dy).clamp(0, last) as usize;
+                        let sx = (x as isize - dx).clamp(0, last) as usize;
+                        assert_eq!(ch[y * side + x], orig[sy * side + sx], "{dx} {dy} {x} {y}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

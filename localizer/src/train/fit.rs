@@ -25,12 +25,18 @@ const MIN_IMPROVEMENT: f64 = 1e-6;
 const MIN_ERROR_IMPROVEMENT_M: f64 = 1e-3;
 /// Stream of the validation samples' fixed perturbations, apart from the training streams.
 const VAL_STREAM: u64 = 1 << 32;
+/// Streams between one ensemble member of a network and the next: past the three networks'
+/// streams, so that member 0 keeps the streams a network had before ensembles (its training
+/// is the same) and each member's differ from every other network's.
+const MEMBER_STREAMS: u64 = 4;
 
 /// How one epoch went.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EpochReport {
     /// The network being trained.
     pub net: NetKind,
+    /// Which of its ensemble members (0-based).
+    pub member: usize,
     /// The epoch, 1-based.
     pub epoch: usize,
     /// Most epochs.
@@ -295,21 +301,26 @@ fn is_better(selection: Selection, v: Option<Validation>, best: Option<Validatio
     }
 }
 
-/// Trains network `kind` on `td` with `settings`, reporting each epoch to `progress`.
+/// Trains ensemble member `member` of network `kind` on `td` with `settings`, reporting
+/// each epoch to `progress`.
 pub fn fit(
     kind: NetKind,
+    member: usize,
     td: &TrainData,
     settings: &TrainSettings,
     progress: &mut dyn FnMut(&EpochReport),
 ) -> candle_core::Result<(Network, TrainResult)> {
     let c = td.config;
-    // One generator stream per network: its weights and shuffles do not depend on which
-    // other networks are trained.
+    // One generator stream per network and member: its weights, shuffles and perturbations
+    // do not depend on which other networks are trained. (The held-out samples' fixed
+    // perturbations are the network's, the same for all its members.)
+    let stream = kind as u64 + MEMBER_STREAMS * member as u64;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    rng.set_stream(1 + kind as u64);
+    rng.set_stream(1 + stream);
     let photos = c.photos_per_query.unwrap_or(0);
     let (mut network, vars) =
         Network::seeded(kind, photos, c.input_side, c.n_cells, rng.next_u64())?;
+    network.member = member;
     let threads = settings
         .threads
         .unwrap_or_else(crate::nets::ops::default_threads)
@@ -373,7 +384,7 @@ pub fn fit(
                 keys.extend(
                     chunk
                         .iter()
-                        .map(|&i| sample_key(settings.seed, kind as u64, epoch as u64, i as u64)),
+                        .map(|&i| sample_key(settings.seed, stream, epoch as u64, i as u64)),
                 );
             }
             if warmup_steps > 0 || settings.lr_schedule != LrSchedule::Constant {
@@ -432,6 +443,7 @@ pub fn fit(
         result.epochs_run = epoch;
         progress(&EpochReport {
             net: kind,
+            member,
             epoch,
             epochs: settings.epochs,
             train_loss: loss / n,

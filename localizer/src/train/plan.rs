@@ -145,11 +145,19 @@ pub fn plan(data: &Dataset, dir: &Path, settings: &TrainSettings) -> Result<Plan
     };
     let networks = kinds
         .iter()
-        .map(|&kind| NetworkEntry {
-            name: kind,
-            file: kind.file_name(),
-            in_channels: kind.in_channels(photos_per_query.unwrap_or(0)),
-            result: TrainResult::default(),
+        .flat_map(|&kind| {
+            let members = if kind == NetKind::Visual {
+                settings.visual_members
+            } else {
+                1
+            };
+            (0..members).map(move |member| NetworkEntry {
+                name: kind,
+                member,
+                file: kind.member_file_name(member),
+                in_channels: kind.in_channels(photos_per_query.unwrap_or(0)),
+                result: TrainResult::default(),
+            })
         })
         .collect();
     let config = ModelConfig {

@@ -25,6 +25,8 @@ pub enum Progress {
     Start {
         /// Which network.
         net: NetKind,
+        /// Which of its ensemble members (0-based).
+        member: usize,
         /// Training samples per epoch.
         train_samples: usize,
         /// Validation samples.
@@ -36,6 +38,8 @@ pub enum Progress {
     Done {
         /// Which network.
         net: NetKind,
+        /// Which of its ensemble members (0-based).
+        member: usize,
         /// How it went.
         result: TrainResult,
         /// Whether it was taken from an interrupted run rather than trained now.
@@ -129,13 +133,15 @@ fn run(
         }
     }
     let photos = td.config.photos_per_query.unwrap_or(0);
-    let mut networks = Vec::new();
-    let mut results = Vec::new();
-    for entry in &td.config.networks {
-        let kind = entry.name;
-        let cached = partial.as_ref().and_then(|p| {
-            let w = p.join(kind.file_name());
-            let r = p.join(format!("{}.json", kind.name()));
+    let entries = &td.config.networks;
+    // The networks an interrupted run finished.
+    let mut cached: Vec<Option<(Network, TrainResult)>> = entries
+        .iter()
+        .map(|entry| {
+            let p = partial.as_ref()?;
+            let (kind, member) = (entry.name, entry.member);
+            let w = p.join(&entry.file);
+            let r = p.join(format!("{}.json", kind.member_name(member)));
             let result: TrainResult = serde_json::from_slice(&fs::read(&r).ok()?).ok()?;
             let (net, tensors) = weights::load(
                 &w,
@@ -144,25 +150,37 @@ fn run(
                 td.config.n_cells,
             )
             .ok()?;
-            Some((Network { kind, net, tensors }, result))
-        });
-        let (network, result, resumed) = match cached {
+            let network = Network {
+                kind,
+                member,
+                net,
+                tensors,
+            };
+            Some((network, result))
+        })
+        .collect();
+    let mut networks = Vec::with_capacity(entries.len());
+    let mut results = Vec::with_capacity(entries.len());
+    for (entry, cached) in entries.iter().zip(&mut cached) {
+        let (kind, member) = (entry.name, entry.member);
+        let (network, result, resumed) = match cached.take() {
             Some((n, r)) => (n, r, true),
             None => {
                 progress(&Progress::Start {
                     net: kind,
+                    member,
                     train_samples: assoc.train.len(),
                     val_samples: assoc.val.len(),
                 });
                 let mut report = |e: &EpochReport| progress(&Progress::Epoch(e.clone()));
-                let (n, r) = fit(kind, &td, settings, &mut report)
+                let (n, r) = fit(kind, member, &td, settings, &mut report)
                     .map_err(|e| crate::model::net_failure(out.unwrap_or(dir), e))?;
                 if let Some(p) = &partial {
-                    let w = p.join(kind.file_name());
+                    let w = p.join(&entry.file);
                     let bytes = weights::to_bytes(&n.tensors)
                         .map_err(|e| crate::model::net_failure(&w, e))?;
                     write_atomic(&w, &bytes).map_err(|e| io_err(&w, e))?;
-                    let rf = p.join(format!("{}.json", kind.name()));
+                    let rf = p.join(format!("{}.json", kind.member_name(member)));
                     let json = serde_json::to_vec_pretty(&r).expect("results serialize");
                     write_atomic(&rf, &json).map_err(|e| io_err(&rf, e))?;
                 }
@@ -171,6 +189,7 @@ fn run(
         };
         progress(&Progress::Done {
             net: kind,
+            member,
             result: result.clone(),
             resumed,
         });

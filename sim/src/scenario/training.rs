@@ -76,6 +76,8 @@ pub struct TrainingSpec {
     pub label_spread_m: Option<f64>,
     /// Largest displacement from the surveyed spot a training photo is warped for, metres.
     pub viewpoint_m: Option<f64>,
+    /// How many `f_v` networks are trained and averaged (an ensemble), 1–8.
+    pub visual_members: Option<usize>,
     /// Most APs the model keeps.
     pub max_aps: Option<usize>,
     /// RSSI given to an AP not heard, in dBm.

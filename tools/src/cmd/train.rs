@@ -162,6 +162,10 @@ pub struct TrainArgs {
     /// warped for, metres [default: robust 0, paper 0].
     #[arg(long)]
     pub viewpoint_m: Option<f64>,
+    /// f_v networks trained from their own seeds, p_v the mean of theirs (an ensemble),
+    /// 1–8 [default: robust 2, paper 1].
+    #[arg(long)]
+    pub visual_members: Option<usize>,
     /// M, RSSI scans per query.
     #[arg(long, default_value_t = DEFAULT_SCANS_PER_QUERY)]
     pub scans_per_query: usize,
@@ -275,6 +279,7 @@ impl TrainArgs {
             photo_order_from_deg: self.photo_order_from_deg,
             viewpoint_m: self.viewpoint_m,
             label_spread_m: self.label_spread_m,
+            visual_members: self.visual_members,
         }
         .apply(&mut s);
         s
@@ -290,9 +295,13 @@ fn print(p: &Progress) {
     match p {
         Progress::Start {
             net,
+            member,
             train_samples,
             val_samples,
-        } => println!("{net}: training on {train_samples} samples, validating on {val_samples}"),
+        } => println!(
+            "{}: training on {train_samples} samples, validating on {val_samples}",
+            net.member_name(*member)
+        ),
         Progress::Epoch(e) => {
             let val = match (e.val_loss, e.val_accuracy, e.val_error_m) {
                 (Some(l), Some(a), Some(m)) => {
@@ -302,7 +311,7 @@ fn print(p: &Progress) {
             };
             println!(
                 "{} epoch {:>3}/{}: lr {:.1e} loss {:.4} acc {} | {val} | {:.0} samples/s ({:.1}% making inputs){}",
-                e.net,
+                e.net.member_name(e.member),
                 e.epoch,
                 e.epochs,
                 e.learning_rate,
@@ -315,6 +324,7 @@ fn print(p: &Progress) {
         }
         Progress::Done {
             net,
+            member,
             result,
             resumed,
         } => {
@@ -335,8 +345,10 @@ fn print(p: &Progress) {
                 ));
             }
             println!(
-                "{net} {how}: kept epoch {} of {}, {val}",
-                result.best_epoch, result.epochs_run
+                "{} {how}: kept epoch {} of {}, {val}",
+                net.member_name(*member),
+                result.best_epoch,
+                result.epochs_run
             );
         }
     }

@@ -102,9 +102,13 @@ pub fn model(exp: &Experiment, survey: &Dataset, console: &Console) -> Result<Mo
         return Ok(model);
     }
     let s = &exp.settings;
+    let nets = match s.visual_members {
+        _ if s.wifi_only => "f_w".to_string(),
+        1 => "f_w, f_v, f_wv".to_string(),
+        m => format!("f_w, f_v ({m} members), f_wv"),
+    };
     console.say(format!(
-        "training: {} into {} (at most {} epochs, {} pairs per point, patience {})",
-        if s.wifi_only { "f_w" } else { "f_w, f_v, f_wv" },
+        "training: {nets} into {} (at most {} epochs, {} pairs per point, patience {})",
         dir.display(),
         s.epochs,
         s.pairs_per_point

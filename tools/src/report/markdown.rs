@@ -293,11 +293,19 @@ fn training_rows(
     } else {
         "one-hot: the surveyed cell".into()
     };
+    let ensemble = match st.visual_members {
+        _ if photo_groups == 0 => String::new(),
+        1 => String::new(),
+        m => format!(
+            "; p_v the mean of {m} f_v networks trained from their own seeds (a deep ensemble, \
+             Lakshminarayanan et al., NeurIPS 2017)"
+        ),
+    };
     format!(
         "| training recipe | `{}` ({}) |\n\
          | training | at most {} epochs, {selection}; batch {}, AdamW {}{}; {pairs} (WiFi group, photo group) \
          pairs drawn per point of the {all_pairs} training pairs this survey has ({wifi_groups} × {photo_groups} groups, \
-         after {:.0}% of each point's groups were held out for validation), where the paper trains on all 100 × 100 = 10,000 of its survey's |\n\
+         after {:.0}% of each point's groups were held out for validation), where the paper trains on all 100 × 100 = 10,000 of its survey's{ensemble} |\n\
          | targets | {targets} |\n\
          | augmentation | WiFi: {wifi}; photos: {photo} |\n\
          | calibration | {} |\n\n",
@@ -405,7 +413,7 @@ pub fn report_md(
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
-            n.name,
+            n.name.member_name(n.member),
             r.epochs_run,
             r.best_epoch,
             r.train_samples,
