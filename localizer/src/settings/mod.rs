@@ -43,11 +43,12 @@ pub const LABEL_SPREAD_M: f64 = 1.0;
 /// better held-out survey figures and worse sweep days (BENCHMARKS.md, "Stop 14").
 pub const LR_SCHEDULE: LrSchedule = LrSchedule::Constant;
 
-/// The robust recipe's [`TrainSettings::visual_members`]: two `f_v`s of different seeds,
-/// their likelihoods averaged. Chosen on `wivi sweep` days with three training seeds
-/// (BENCHMARKS.md, "Stop 17" and "Stop 18"), never on test days.
+/// The robust recipe's [`TrainSettings::visual_members`]: two `f_v`s from their own
+/// streams, their likelihoods averaged. On `wivi sweep` days of the default scenario with
+/// three training seeds (never its test days) `visual` went from 3.85 / 4.57 m (by day / at
+/// night) to 3.04 / 4.20 m and `double_layer` stayed (BENCHMARKS.md, "Stop 18").
 pub const VISUAL_MEMBERS: usize = 2;
-/// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a third of
+/// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a fifth of
 /// a default training's time).
 pub const MAX_VISUAL_MEMBERS: usize = 8;
 
@@ -140,7 +141,7 @@ pub struct TrainSettings {
     /// (a deep ensemble: Lakshminarayanan et al., "Simple and scalable predictive uncertainty
     /// estimation using deep ensembles", NeurIPS 2017). Where `f_v` goes wrong three months
     /// later depends on its seed more than on any recipe change tried, and averaging seeds
-    /// helped every time (BENCHMARKS.md, "Stop 17"). The paper trains one. Absent in models
+    /// helps it (BENCHMARKS.md, "Stop 17", "Stop 18"). The paper trains one. Absent in models
     /// from before it existed: 1.
     #[serde(default = "one")]
     pub visual_members: usize,
