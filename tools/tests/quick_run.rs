@@ -118,6 +118,11 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
         md.contains("## What this run shows") && md.contains(&claim),
         "{md}"
     );
+    // The report names the f_v ensemble and gives each member its row.
+    assert!(
+        md.contains("p_v the mean of 2 f_v networks") && md.contains("\n| f_v.1 | "),
+        "{md}"
+    );
     assert!(
         rmse("double_layer") < rmse("wifi"),
         "double_layer RMSE {} m is not below wifi's {} m",

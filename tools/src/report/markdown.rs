@@ -297,8 +297,8 @@ fn training_rows(
         _ if photo_groups == 0 => String::new(),
         1 => String::new(),
         m => format!(
-            "; p_v the mean of {m} f_v networks trained from their own seeds (a deep ensemble, \
-             Lakshminarayanan et al., NeurIPS 2017)"
+            "; p_v the mean of {m} f_v networks, each from its own initialization, shuffles \
+             and perturbations (a deep ensemble, Lakshminarayanan et al., NeurIPS 2017)"
         ),
     };
     format!(
