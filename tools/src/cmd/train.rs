@@ -162,8 +162,8 @@ pub struct TrainArgs {
     /// warped for, metres [default: robust 0, paper 0].
     #[arg(long)]
     pub viewpoint_m: Option<f64>,
-    /// f_v networks trained from their own seeds, p_v the mean of theirs (an ensemble),
-    /// 1–8 [default: robust 2, paper 1].
+    /// f_v networks trained, each from its own initialization, shuffles and perturbations,
+    /// p_v the mean of theirs (an ensemble), 1–8 [default: robust 2, paper 1].
     #[arg(long)]
     pub visual_members: Option<usize>,
     /// M, RSSI scans per query.

@@ -294,6 +294,7 @@ fn training_rows(
         "one-hot: the surveyed cell".into()
     };
     let ensemble = match st.visual_members {
+        // (A WiFi-only model has no f_v.)
         _ if photo_groups == 0 => String::new(),
         1 => String::new(),
         m => format!(
