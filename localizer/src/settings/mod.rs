@@ -48,7 +48,7 @@ pub const LR_SCHEDULE: LrSchedule = LrSchedule::Constant;
 /// three training seeds (never its test days) `visual` went from 3.85 / 4.57 m (by day / at
 /// night) to 3.04 / 4.20 m and `double_layer` stayed (BENCHMARKS.md, "Stop 18").
 pub const VISUAL_MEMBERS: usize = 2;
-/// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a fifth of
+/// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a quarter of
 /// a default training's time).
 pub const MAX_VISUAL_MEMBERS: usize = 8;
 
