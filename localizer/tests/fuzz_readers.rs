@@ -18,7 +18,7 @@ use mutate::{mutate_after, names_file_in_one_line, Rng};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use wivi_localizer::dataset::DatasetWriter;
-use wivi_localizer::model::{Model, Network};
+use wivi_localizer::model::Model;
 use wivi_localizer::train::{plan, TrainSettings};
 use wivi_localizer::Dataset;
 use wivi_test_support::synthetic::{self, Synth};
@@ -81,21 +81,7 @@ fn write_seeds() {
     let config = plan(&data, Path::new("survey"), &TrainSettings::default())
         .unwrap()
         .config;
-    let photos = config.photos_per_query.unwrap_or(0);
-    let networks = config
-        .networks
-        .iter()
-        .map(|e| {
-            Network::seeded(e.name, photos, config.input_side, config.n_cells, 5)
-                .unwrap()
-                .0
-        })
-        .collect();
-    let mut model = Model {
-        config,
-        networks,
-        dir: PathBuf::new(),
-    };
+    let mut model = Model::untrained(config, 5).unwrap();
     model.save(&root.join("model")).unwrap();
 }
 

@@ -3,9 +3,9 @@
 //! dataset are aligned to the model's by id.
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use wivi_localizer::dataset::{DatasetKind, DEFAULT_NOT_HEARD};
-use wivi_localizer::model::{Model, Network};
+use wivi_localizer::model::Model;
 use wivi_localizer::train::{plan, LrSchedule, TrainSettings};
 use wivi_localizer::{Dataset, Likelihoods};
 use wivi_test_support::synthetic::{self, Synth};
@@ -34,23 +34,7 @@ fn query() -> Synth {
 /// A model with freshly initialized (untrained) networks for `data`.
 fn untrained(data: &Dataset, settings: &TrainSettings) -> Model {
     let config = plan(data, Path::new("survey"), settings).unwrap().config;
-    let photos = config.photos_per_query.unwrap_or(0);
-    let networks = config
-        .networks
-        .iter()
-        .map(|e| {
-            let mut n = Network::seeded(e.name, photos, config.input_side, config.n_cells, 5)
-                .unwrap()
-                .0;
-            n.member = e.member;
-            n
-        })
-        .collect();
-    Model {
-        config,
-        networks,
-        dir: PathBuf::new(),
-    }
+    Model::untrained(config, 5).unwrap()
 }
 
 fn saved(dir: &Path) -> Model {

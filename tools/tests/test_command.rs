@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use wivi::cmd::test::{evaluate_args, TestArgs};
 use wivi_localizer::dataset::DatasetKind;
 use wivi_localizer::methods::default_methods;
-use wivi_localizer::model::{Model, Network};
+use wivi_localizer::model::Model;
 use wivi_localizer::train::{plan, TrainSettings};
 use wivi_test_support::synthetic::{self, Synth};
 
@@ -45,21 +45,7 @@ fn fixtures(root: &Path, wifi_only: bool) -> (PathBuf, PathBuf, PathBuf) {
         ..TrainSettings::default()
     };
     let config = plan(&s, &sd, &settings).unwrap().config;
-    let photos = config.photos_per_query.unwrap_or(0);
-    let networks = config
-        .networks
-        .iter()
-        .map(|e| {
-            Network::seeded(e.name, photos, config.input_side, config.n_cells, 3)
-                .unwrap()
-                .0
-        })
-        .collect();
-    let mut model = Model {
-        config,
-        networks,
-        dir: PathBuf::new(),
-    };
+    let mut model = Model::untrained(config, 3).unwrap();
     model.save(&md).unwrap();
     (sd, qd, md)
 }

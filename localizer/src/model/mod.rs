@@ -46,11 +46,12 @@ pub struct Network {
 }
 
 impl Network {
-    /// A freshly initialized network `kind` for `photos` photos per query, inputs of side
-    /// `side` and `n_cells` outputs, its weights drawn from `seed`; also returns its
-    /// variables, for training.
+    /// Ensemble member `member` of network `kind`, freshly initialized for `photos` photos
+    /// per query, inputs of side `side` and `n_cells` outputs, its weights drawn from
+    /// `seed`; also returns its variables, for training.
     pub fn seeded(
         kind: NetKind,
+        member: usize,
         photos: usize,
         side: usize,
         n_cells: usize,
@@ -61,7 +62,7 @@ impl Network {
         let tensors = crate::nets::init::sorted_tensors(&vars);
         let network = Network {
             kind,
-            member: 0,
+            member,
             net,
             tensors,
         };
@@ -81,6 +82,33 @@ pub struct Model {
 }
 
 impl Model {
+    /// A model of `config` whose networks (every member it lists) are freshly initialized
+    /// from `seed`, untrained: a model directory of the right shapes for tests and
+    /// benchmarks of the format and of prediction.
+    pub fn untrained(config: ModelConfig, seed: u64) -> candle_core::Result<Model> {
+        let photos = config.photos_per_query.unwrap_or(0);
+        let networks = config
+            .networks
+            .iter()
+            .map(|e| {
+                let (n, _) = Network::seeded(
+                    e.name,
+                    e.member,
+                    photos,
+                    config.input_side,
+                    config.n_cells,
+                    seed,
+                )?;
+                Ok(n)
+            })
+            .collect::<candle_core::Result<Vec<_>>>()?;
+        Ok(Model {
+            config,
+            networks,
+            dir: PathBuf::new(),
+        })
+    }
+
     /// Reads and validates the model in `dir`: refuses a missing `model.json` or weights
     /// file, an unknown schema version and weights of the wrong shape, each in one sentence.
     pub fn load(dir: &Path) -> Result<Model, ModelError> {

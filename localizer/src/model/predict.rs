@@ -91,18 +91,19 @@ impl<'m> Predictor<'m> {
     pub fn predict_all(&self, records: &[Record]) -> Result<Vec<Likelihoods>, ModelError> {
         let c = &self.model.config;
         let mut input = InputBuilder::for_model(c);
-        // The networks this dataset feeds, and the kinds of input they take (members of a
-        // network share its input).
-        let used: Vec<usize> = (0..self.model.networks.len())
-            .filter(|&i| self.with_photos || !self.model.networks[i].kind.uses_photos())
-            .collect();
-        let mut kinds: Vec<NetKind> = Vec::new();
-        for &i in &used {
-            let k = self.model.networks[i].kind;
-            if !kinds.contains(&k) {
-                kinds.push(k);
+        // The networks this dataset feeds, by kind of input: the members of a network share
+        // its input and their outputs are averaged.
+        let mut groups: Vec<(NetKind, Vec<usize>)> = Vec::new();
+        for (i, n) in self.model.networks.iter().enumerate() {
+            if !self.with_photos && n.kind.uses_photos() {
+                continue;
+            }
+            match groups.iter_mut().find(|(k, _)| *k == n.kind) {
+                Some((_, members)) => members.push(i),
+                None => groups.push((n.kind, vec![i])),
             }
         }
+        let kinds: Vec<NetKind> = groups.iter().map(|(k, _)| *k).collect();
         let mut out = Vec::with_capacity(records.len());
         let mut scratch = (Vec::new(), Vec::new());
         for chunk in records.chunks(BATCH) {
@@ -113,24 +114,6 @@ impl<'m> Predictor<'m> {
             for (slot, r) in chunk.iter().enumerate() {
                 self.fill(&mut input, r, slot, &kinds, &mut bufs, &mut scratch)?;
             }
-            // Per kind, the sum of its members' outputs and how many they are.
-            let mut sums: Vec<(Vec<Vec<f32>>, usize)> = vec![(Vec::new(), 0); kinds.len()];
-            for &i in &used {
-                let k = kinds
-                    .iter()
-                    .position(|&k| k == self.model.networks[i].kind)
-                    .expect("every used network's kind is listed");
-                let probs = self.forward(i, &bufs[k], chunk.len(), &input)?;
-                let (sum, members) = &mut sums[k];
-                if *members == 0 {
-                    *sum = probs;
-                } else {
-                    for (s, p) in sum.iter_mut().zip(&probs) {
-                        s.iter_mut().zip(p).for_each(|(s, p)| *s += p);
-                    }
-                }
-                *members += 1;
-            }
             let mut per_record: Vec<Likelihoods> = (0..chunk.len())
                 .map(|_| Likelihoods {
                     p_w: Vec::new(),
@@ -138,14 +121,21 @@ impl<'m> Predictor<'m> {
                     p_wv: None,
                 })
                 .collect();
-            for (&k, (sum, members)) in kinds.iter().zip(sums) {
+            for ((kind, members), buf) in groups.iter().zip(&bufs) {
                 // An ensemble's likelihood: the mean of its members' (one member: as it is).
-                let scale = 1.0 / members as f32;
-                for (l, mut p) in per_record.iter_mut().zip(sum) {
-                    if members > 1 {
-                        p.iter_mut().for_each(|v| *v *= scale);
+                let mut mean = self.forward(members[0], buf, chunk.len(), &input)?;
+                for &i in &members[1..] {
+                    let probs = self.forward(i, buf, chunk.len(), &input)?;
+                    for (m, p) in mean.iter_mut().zip(&probs) {
+                        m.iter_mut().zip(p).for_each(|(m, p)| *m += p);
                     }
-                    match k {
+                }
+                if members.len() > 1 {
+                    let scale = 1.0 / members.len() as f32;
+                    mean.iter_mut().flatten().for_each(|v| *v *= scale);
+                }
+                for (l, p) in per_record.iter_mut().zip(mean) {
+                    match kind {
                         NetKind::Wifi => l.p_w = p,
                         NetKind::Visual => l.p_v = Some(p),
                         NetKind::Joint => l.p_wv = Some(p),

@@ -29,11 +29,6 @@ impl NetKind {
         }
     }
 
-    /// Weights file in a model directory: `f_w.safetensors`.
-    pub fn file_name(self) -> String {
-        self.member_file_name(0)
-    }
-
     /// Name of ensemble member `member` (0-based) in messages and file names: the network's
     /// for the first (`f_v`), then `f_v.1`, `f_v.2`…
     pub fn member_name(self, member: usize) -> String {

@@ -318,9 +318,14 @@ pub fn fit(
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     rng.set_stream(1 + stream);
     let photos = c.photos_per_query.unwrap_or(0);
-    let (mut network, vars) =
-        Network::seeded(kind, photos, c.input_side, c.n_cells, rng.next_u64())?;
-    network.member = member;
+    let (mut network, vars) = Network::seeded(
+        kind,
+        member,
+        photos,
+        c.input_side,
+        c.n_cells,
+        rng.next_u64(),
+    )?;
     let threads = settings
         .threads
         .unwrap_or_else(crate::nets::ops::default_threads)

@@ -135,7 +135,7 @@ fn run(
     let photos = td.config.photos_per_query.unwrap_or(0);
     let entries = &td.config.networks;
     // The networks an interrupted run finished.
-    let mut cached: Vec<Option<(Network, TrainResult)>> = entries
+    let cached: Vec<Option<(Network, TrainResult)>> = entries
         .iter()
         .map(|entry| {
             let p = partial.as_ref()?;
@@ -161,9 +161,9 @@ fn run(
         .collect();
     let mut networks = Vec::with_capacity(entries.len());
     let mut results = Vec::with_capacity(entries.len());
-    for (entry, cached) in entries.iter().zip(&mut cached) {
+    for (entry, cached) in entries.iter().zip(cached) {
         let (kind, member) = (entry.name, entry.member);
-        let (network, result, resumed) = match cached.take() {
+        let (network, result, resumed) = match cached {
             Some((n, r)) => (n, r, true),
             None => {
                 progress(&Progress::Start {
