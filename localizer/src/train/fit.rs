@@ -29,6 +29,8 @@ const VAL_STREAM: u64 = 1 << 32;
 /// streams, so that member 0 keeps the streams a network had before ensembles (its training
 /// is the same) and each member's differ from every other network's.
 const MEMBER_STREAMS: u64 = 4;
+/// Batches made ahead of the one being trained on.
+const PREFETCH_BATCHES: usize = 2;
 
 /// How one epoch went.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,8 +60,8 @@ pub struct EpochReport {
     /// Training throughput over the epoch (features, forward, backward, update), in
     /// samples per second.
     pub samples_per_s: f64,
-    /// Share of the epoch's training time spent making the inputs (features, photo planes,
-    /// batch tensors).
+    /// Share of the epoch's training time spent waiting for the inputs (features, photo
+    /// planes, batch tensors), which are made ahead while the network trains.
     pub input_share: f64,
 }
 
@@ -168,12 +170,55 @@ impl TrainData<'_> {
         }
     }
 
+    /// Hands the batches of `plan` to `each` in order, as [`TrainData::batch`] makes them,
+    /// made up to [`PREFETCH_BATCHES`] ahead on a thread of their own while `each` works;
+    /// returns the seconds `each` waited for them. The kernels leave part of the second
+    /// core idle (their two-thread speed-up is about 1.35×): making inputs fills it.
+    fn made_ahead(
+        &self,
+        inputs: &mut [InputBuilder],
+        net: NetKind,
+        plan: &[Batch],
+        mut each: impl FnMut(&Batch, Tensor, Tensor) -> candle_core::Result<()>,
+    ) -> candle_core::Result<f64> {
+        std::thread::scope(|scope| {
+            let (tx, rx) = std::sync::mpsc::sync_channel(PREFETCH_BATCHES);
+            scope.spawn(move || {
+                for b in plan {
+                    if tx
+                        .send(self.batch(inputs, net, &b.samples, &b.keys))
+                        .is_err()
+                    {
+                        break;
+                    }
+                }
+            });
+            let mut waited = 0.0;
+            for b in plan {
+                let start = Instant::now();
+                let made = rx.recv().map_err(|_| {
+                    candle_core::Error::Msg("the thread making the inputs stopped".into())
+                })?;
+                waited += start.elapsed().as_secs_f64();
+                let (x, y) = made?;
+                each(b, x, y)?;
+            }
+            Ok(waited)
+        })
+    }
+
     /// Whether training samples are perturbed at all.
     fn augments(&self, net: NetKind) -> bool {
         let t = &self.config.training;
         (net.uses_wifi() && t.wifi_augment.is_active())
             || (net.uses_photos() && t.photo_augment.is_active())
     }
+}
+
+/// The samples of one mini-batch and their perturbation keys (none: unperturbed).
+struct Batch {
+    samples: Vec<Sample>,
+    keys: Vec<u64>,
 }
 
 /// Number of right answers of `logits` for labels `y`.
@@ -258,24 +303,32 @@ fn evaluate(
     }
     let cells = &td.config.cells;
     let (mut loss, mut right, mut error) = (0.0, 0, 0.0);
-    for (i, chunk) in samples.chunks(EVAL_BATCH).enumerate() {
-        let k = keys
-            .get(i * EVAL_BATCH..i * EVAL_BATCH + chunk.len())
-            .unwrap_or(&[]);
-        let (x, y) = td.batch(input, kind, chunk, k)?;
+    let plan: Vec<Batch> = samples
+        .chunks(EVAL_BATCH)
+        .enumerate()
+        .map(|(i, chunk)| Batch {
+            samples: chunk.to_vec(),
+            keys: keys
+                .get(i * EVAL_BATCH..i * EVAL_BATCH + chunk.len())
+                .unwrap_or(&[])
+                .to_vec(),
+        })
+        .collect();
+    td.made_ahead(input, kind, &plan, |batch, x, y| {
         let out = net.forward(&x)?.detach();
         let (l, r) = score(&out, &y)?;
         loss += l;
         right += r;
         let picks = out.argmax(1)?.to_vec1::<u32>()?;
-        for (s, &p) in chunk.iter().zip(&picks) {
+        for (s, &p) in batch.samples.iter().zip(&picks) {
             let (a, b) = (&cells[s.cell], &cells[p as usize]);
             error += (a.x_m - b.x_m).hypot(a.y_m - b.y_m);
         }
         if let Some(all) = logits.as_deref_mut() {
             all.extend(out.flatten_all()?.to_vec1::<f32>()?);
         }
-    }
+        Ok(())
+    })?;
     let n = samples.len() as f64;
     Ok(Some(Validation {
         loss: loss / n,
@@ -369,7 +422,6 @@ pub fn fit(
     } else {
         Vec::new()
     };
-    let mut keys = Vec::with_capacity(batch_size);
     let targets = soft_targets(&c.cells, settings.label_spread_m)?;
     let warmup_steps = settings.warmup_epochs * train.len().div_ceil(batch_size);
     let total_steps = settings.epochs * train.len().div_ceil(batch_size);
@@ -380,36 +432,39 @@ pub fn fit(
         let start = Instant::now();
         let (mut loss, mut right) = (0.0, 0);
         let mut input_s = 0.0;
-        let mut samples = Vec::with_capacity(batch_size);
-        for chunk in order.chunks(batch_size) {
-            samples.clear();
-            samples.extend(chunk.iter().map(|&i| train[i]));
-            keys.clear();
-            if augment {
-                keys.extend(
+        // The epoch's batches in training order, each sample's perturbation keyed by its
+        // index and the epoch: what a batch holds does not depend on when it is made.
+        let plan: Vec<Batch> = order
+            .chunks(batch_size)
+            .map(|chunk| Batch {
+                samples: chunk.iter().map(|&i| train[i]).collect(),
+                keys: if augment {
                     chunk
                         .iter()
-                        .map(|&i| sample_key(settings.seed, stream, epoch as u64, i as u64)),
-                );
-            }
+                        .map(|&i| sample_key(settings.seed, stream, epoch as u64, i as u64))
+                        .collect()
+                } else {
+                    Vec::new()
+                },
+            })
+            .collect();
+        input_s += td.made_ahead(&mut input, kind, &plan, |batch, x, y| {
             if warmup_steps > 0 || settings.lr_schedule != LrSchedule::Constant {
                 lr = settings.learning_rate
                     * settings.lr_schedule.share(step, warmup_steps, total_steps);
                 opt.set_learning_rate(lr);
             }
             step += 1;
-            let made = Instant::now();
-            let (x, y) = td.batch(&mut input, kind, &samples, &keys)?;
-            input_s += made.elapsed().as_secs_f64();
             let logits = network.net.forward(&x)?;
             let l = match &targets {
                 None => candle_nn::loss::cross_entropy(&logits, &y)?,
                 Some(q) => soft_cross_entropy(&logits, &q.index_select(&y, 0)?)?,
             };
             opt.backward_step(&l)?;
-            loss += l.to_scalar::<f32>()? as f64 * samples.len() as f64;
+            loss += l.to_scalar::<f32>()? as f64 * batch.samples.len() as f64;
             right += right_answers(&logits.detach(), &y)?;
-        }
+            Ok(())
+        })?;
         let seconds = start.elapsed().as_secs_f64();
         let n = train.len().max(1) as f64;
         // With calibration, the epoch's held-out logits are kept with its weights, so that the

@@ -310,7 +310,7 @@ fn print(p: &Progress) {
                 _ => "no validation".to_string(),
             };
             println!(
-                "{} epoch {:>3}/{}: lr {:.1e} loss {:.4} acc {} | {val} | {:.0} samples/s ({:.1}% making inputs){}",
+                "{} epoch {:>3}/{}: lr {:.1e} loss {:.4} acc {} | {val} | {:.0} samples/s ({:.1}% waiting for inputs){}",
                 e.net.member_name(e.member),
                 e.epoch,
                 e.epochs,
