@@ -510,6 +510,61 @@ fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
 }
 
 #[test]
+fn averaged_weights_are_the_mean_of_the_last_epochs_and_kept_only_when_they_validate_better() {
+    let data = synthetic::dataset(&wifi_survey());
+    let run = |epochs: usize, average_epochs: usize, selection: Selection| {
+        let s = TrainSettings {
+            epochs,
+            average_epochs,
+            selection,
+            ..quick(true)
+        };
+        train(&data, Path::new("survey"), &s, &mut silent).unwrap()
+    };
+    // With the last epoch as the rule, the mean is always kept. The constant learning rate
+    // and the per-epoch generator streams make epoch 4 of a 5-epoch run the last epoch of
+    // a 4-epoch run, so the mean of epochs 4–5 is the mean of those two models' weights.
+    let (four, five) = (run(4, 0, Selection::Last), run(5, 0, Selection::Last));
+    let mean = run(5, 2, Selection::Last);
+    let r = &mean.config.networks[0].result;
+    assert_eq!(
+        (r.averaged_epochs, r.kept()),
+        (2, "the mean of epochs 4–5".to_string())
+    );
+    assert_eq!(five.config.networks[0].result.averaged_epochs, 0);
+    let mut moved = 0.0f32;
+    for (((name, m), (_, a)), (_, b)) in mean.networks[0]
+        .tensors
+        .iter()
+        .zip(&four.networks[0].tensors)
+        .zip(&five.networks[0].tensors)
+    {
+        let want = ((a + b).unwrap() * 0.5).unwrap();
+        let diff = (m - &want).unwrap().abs().unwrap().max_all().unwrap();
+        assert!(diff.to_scalar::<f32>().unwrap() <= 1e-6, "{name}");
+        let step = (a - b).unwrap().abs().unwrap().max_all().unwrap();
+        moved = moved.max(step.to_scalar::<f32>().unwrap());
+    }
+    assert!(moved > 1e-3, "the two epochs' weights differ ({moved})");
+    // With a held-out rule, the mean is kept only when it is better than the best epoch:
+    // the kept weights' validation error is never above the best single epoch's.
+    let best = run(5, 0, Selection::ValError);
+    let kept = run(5, 3, Selection::ValError);
+    let (b, k) = (
+        &best.config.networks[0].result,
+        &kept.config.networks[0].result,
+    );
+    assert!(k.averaged_epochs == 0 || k.averaged_epochs == 3, "{k:?}");
+    assert!(
+        k.val_error_m.unwrap() <= b.val_error_m.unwrap() + 1e-3,
+        "{k:?} against {b:?}"
+    );
+    if k.averaged_epochs == 0 {
+        assert_eq!(k, b);
+    }
+}
+
+#[test]
 fn pairs_come_from_one_point_and_validation_shares_no_scan_or_photo_with_training() {
     let data = synthetic::dataset(&Synth {
         cells: 3,

@@ -27,8 +27,8 @@ pub struct QuickRun {
 
 /// The quick run of the `wivi` binary `exe` on two threads, in the folder `shared-quick-run`
 /// of `tmp` (an integration test's `CARGO_TARGET_TMPDIR`): the one there when its key
-/// matches, else made now (under the lock) with `RAYON_NUM_THREADS`, `CANDLE_NUM_THREADS`
-/// and `LP_NUM_THREADS` removed so that only `--threads` decides. Panics with `wivi`'s
+/// matches, else made now (under the lock) with `WIVI_THREADS`, `RAYON_NUM_THREADS`,
+/// `CANDLE_NUM_THREADS` and `LP_NUM_THREADS` removed so that only `--threads` decides. Panics with `wivi`'s
 /// standard error when the run fails.
 pub fn quick_run(exe: &Path, tmp: &Path) -> QuickRun {
     let base = tmp.join("shared-quick-run");
@@ -52,6 +52,7 @@ pub fn quick_run(exe: &Path, tmp: &Path) -> QuickRun {
         .args(["--threads", "2", "run", "--quick", "--quiet", "--out"])
         .arg(&dir)
         .current_dir(crate::repo())
+        .env_remove("WIVI_THREADS")
         .env_remove("RAYON_NUM_THREADS")
         .env_remove("CANDLE_NUM_THREADS")
         .env_remove("LP_NUM_THREADS")

@@ -7,9 +7,10 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(name = "wivi", version, about, long_about = None)]
 struct Cli {
-    /// Threads for every parallel part (network kernels, candle, the camera's filter,
-    /// lavapipe), given before the command: `wivi --threads 1 run` [default:
-    /// RAYON_NUM_THREADS, else every core]. Results do not depend on it.
+    /// Threads for every parallel part (network kernels, input making, the camera's filter,
+    /// lavapipe; candle's own pools run on one thread), given before the command: `wivi
+    /// --threads 1 run` [default: WIVI_THREADS, else RAYON_NUM_THREADS, else every core].
+    /// Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
     #[command(subcommand)]
@@ -77,19 +78,24 @@ fn main() -> ExitCode {
         }
     };
     // `wivi bench train --threads N` is that benchmark's own setting, in place of the global one.
-    let threads = match &cli.command {
+    let bench = match &cli.command {
         Command::Bench(c) => c.process_threads().filter(|&n| n > 0),
         _ => None,
+    };
+    let threads = bench.or(cli.threads);
+    if threads == Some(0) {
+        eprintln!("wivi: --threads must be at least 1");
+        return ExitCode::from(2);
     }
-    .or(cli.threads);
-    if let Some(n) = threads {
-        if n == 0 {
-            eprintln!("wivi: --threads must be at least 1");
-            return ExitCode::from(2);
-        }
-        // Before any thread exists: every parallel part reads these when it starts.
-        wivi::threads::set_threads(n);
-    }
+    let n = threads.unwrap_or_else(wivi_localizer::threads::thread_count);
+    // Candle's matrix products and element-wise ops run on one thread: at the LeNets' sizes
+    // (fc1 is batch × 1936 × 120) its pools spent more time waking and spinning than
+    // computing, and in training they took the cores from wivi's kernels and input maker
+    // (training 1.2–1.4× faster, the same bytes: BENCHMARKS.md, "Stop 19"). `bench train`
+    // keeps candle on every thread, as its stock-candle figures always were.
+    let candle = if bench.is_some() { n } else { 1 };
+    // Before any thread exists: every parallel part reads these when it starts.
+    wivi::threads::set_threads(n, candle);
     let result = match cli.command {
         Command::Scene(c) => wivi::cmd::scene::run(c),
         Command::Scenario(c) => wivi::cmd::scenario::run(c),

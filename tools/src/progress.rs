@@ -122,9 +122,9 @@ impl TrainBar {
                         ""
                     };
                     eprintln!(
-                        "  {}: kept epoch {} of {}{val}{how}",
+                        "  {}: kept {} of {}{val}{how}",
                         net.member_name(*member),
-                        result.best_epoch,
+                        result.kept(),
                         result.epochs_run
                     );
                 }

@@ -165,6 +165,7 @@ fn apply(spec: &TrainingSpec, base: TrainSettings) -> TrainSettings {
         viewpoint_m: spec.viewpoint_m,
         label_spread_m: spec.label_spread_m,
         visual_members: spec.visual_members,
+        average_epochs: spec.average_epochs,
     }
     .apply(&mut s);
     s.features.floor_dbm = spec.floor_dbm.unwrap_or(s.features.floor_dbm);

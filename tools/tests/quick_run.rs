@@ -23,13 +23,14 @@ fn fresh(name: &str) -> PathBuf {
 }
 
 /// `wivi ARGS` in the repository root (where the scenario paths resolve), with
-/// `RAYON_NUM_THREADS`, `CANDLE_NUM_THREADS` and `LP_NUM_THREADS` removed so that only
+/// `WIVI_THREADS`, `RAYON_NUM_THREADS`, `CANDLE_NUM_THREADS` and `LP_NUM_THREADS` removed so that only
 /// `--threads` decides; it must succeed. Its output, standard error as text.
 fn wivi_ok(args: &[&str]) -> (String, String) {
     let out: Output = succeed(
         wivi()
             .args(args)
             .current_dir(repo())
+            .env_remove("WIVI_THREADS")
             .env_remove("RAYON_NUM_THREADS")
             .env_remove("CANDLE_NUM_THREADS")
             .env_remove("LP_NUM_THREADS"),

@@ -1,6 +1,6 @@
 //! `wivi train` as a user runs it: it trains and writes a model, gives the same bytes with 1
-//! and 2 threads (`--threads` for the convolution kernels and input making,
-//! `RAYON_NUM_THREADS` for candle's own matrix products), and refuses bad input in one
+//! and 2 threads (`RAYON_NUM_THREADS`, which `wivi` takes for its convolution kernels and
+//! input making; candle's own pools run on one thread), and refuses bad input in one
 //! sentence.
 
 use std::fs;

@@ -112,9 +112,31 @@ pub struct TrainResult {
     /// Temperature scaling of the network's logits and its calibration figures on the
     /// held-out samples; `None`: not calibrated (T = 1).
     pub calibration: Option<Calibration>,
+    /// How many epochs' weights were averaged into the kept weights, the last ones run
+    /// (`epochs_run − n + 1 … epochs_run`; [`TrainSettings::average_epochs`]); 0: the
+    /// weights of `best_epoch` alone. The validation figures above are the kept weights'.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub averaged_epochs: usize,
+}
+
+/// Whether a count is 0 (left out of `model.json`, as before it existed).
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl TrainResult {
+    /// Which weights were kept, in words: `epoch 8`, or `the mean of epochs 5–8`.
+    pub fn kept(&self) -> String {
+        match self.averaged_epochs {
+            0 | 1 => format!("epoch {}", self.best_epoch),
+            n => format!(
+                "the mean of epochs {}–{}",
+                self.epochs_run + 1 - n.min(self.epochs_run),
+                self.epochs_run
+            ),
+        }
+    }
+
     /// The temperature the network's logits are divided by (1 when not calibrated).
     pub fn temperature(&self) -> f64 {
         self.calibration.map_or(1.0, |c| c.temperature)
@@ -142,12 +164,21 @@ impl TrainResult {
                 return Some((name, format!("must be {what}, is {v}")));
             }
         }
-        (self.best_epoch > self.epochs_run).then(|| {
-            (
+        if self.best_epoch > self.epochs_run {
+            return Some((
                 "best_epoch",
                 format!(
                     "is {}, beyond the {} epochs run",
                     self.best_epoch, self.epochs_run
+                ),
+            ));
+        }
+        (self.averaged_epochs > self.epochs_run).then(|| {
+            (
+                "averaged_epochs",
+                format!(
+                    "is {}, beyond the {} epochs run",
+                    self.averaged_epochs, self.epochs_run
                 ),
             )
         })

@@ -48,6 +48,8 @@ pub const LR_SCHEDULE: LrSchedule = LrSchedule::Constant;
 /// three training seeds (never its test days) `visual` went from 3.85 / 4.57 m (by day / at
 /// night) to 3.04 / 4.20 m and `double_layer` stayed (BENCHMARKS.md, "Stop 18").
 pub const VISUAL_MEMBERS: usize = 2;
+/// The robust recipe's [`TrainSettings::average_epochs`]: the last four of the epochs.
+pub const AVERAGE_EPOCHS: usize = 4;
 /// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a quarter of
 /// a default training's time).
 pub const MAX_VISUAL_MEMBERS: usize = 8;
@@ -145,6 +147,19 @@ pub struct TrainSettings {
     /// from before it existed: 1.
     #[serde(default = "one")]
     pub visual_members: usize,
+    /// Over how many of the last epochs each network's weights are averaged (stochastic
+    /// weight averaging: Izmailov et al., "Averaging weights leads to wider optima and better
+    /// generalization", UAI 2018): the weights after each of the epochs `epochs − N + 1 …
+    /// epochs` (all of them when N ≥ `epochs`; those reached, if training stops sooner) are
+    /// summed and divided by their
+    /// count, and the mean is kept when the selection rule prefers it to the best single
+    /// epoch on the held-out samples (always, with `selection = "last"`). With a constant
+    /// learning rate the last epochs' weights wander around a minimum of the training loss;
+    /// their mean sits nearer its flat centre, which moves less when the inputs do. A
+    /// LeNet has no batch normalization, so the mean needs no statistics recomputed. 0 or 1:
+    /// one epoch's weights (the paper). Absent in models from before it existed: 0.
+    #[serde(default)]
+    pub average_epochs: usize,
     /// Side of the network inputs, in pixels; `None`: the photos' side, or for a WiFi-only
     /// model K (at least 16, the smallest side LeNet takes).
     pub input_side: Option<usize>,
@@ -178,6 +193,7 @@ impl TrainSettings {
                 photo_order_from_deg: 0.0,
                 label_spread_m: 0.0,
                 visual_members: 1,
+                average_epochs: 0,
                 ..TrainSettings::default()
             },
         }
@@ -387,6 +403,7 @@ impl Default for TrainSettings {
             photo_order_from_deg: PHOTO_ORDER_FROM_DEG,
             label_spread_m: LABEL_SPREAD_M,
             visual_members: VISUAL_MEMBERS,
+            average_epochs: AVERAGE_EPOCHS,
             input_side: None,
             features: FeatureSettings::default(),
             threads: None,

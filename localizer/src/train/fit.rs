@@ -426,6 +426,8 @@ pub fn fit(
     let warmup_steps = settings.warmup_epochs * train.len().div_ceil(batch_size);
     let total_steps = settings.epochs * train.len().div_ceil(batch_size);
     let mut step = 0usize;
+    // The sum of the last `average_epochs` epochs' weights and how many were added.
+    let mut summed: Option<(Vec<Tensor>, usize)> = None;
     let mut lr = settings.learning_rate;
     for epoch in 1..=settings.epochs {
         order.shuffle(&mut rng);
@@ -501,6 +503,22 @@ pub fn fit(
             stale += 1;
         }
         result.epochs_run = epoch;
+        if settings.average_epochs > 1 && epoch + settings.average_epochs > settings.epochs {
+            let now = named
+                .iter()
+                .map(|(_, v)| v.as_tensor().copy())
+                .collect::<candle_core::Result<Vec<_>>>()?;
+            summed = Some(match summed.take() {
+                None => (now, 1),
+                Some((sum, n)) => (
+                    sum.iter()
+                        .zip(&now)
+                        .map(|(a, b)| a + b)
+                        .collect::<candle_core::Result<Vec<_>>>()?,
+                    n + 1,
+                ),
+            });
+        }
         progress(&EpochReport {
             net: kind,
             member,
@@ -518,6 +536,36 @@ pub fn fit(
         });
         if settings.selection != Selection::Last && stale >= settings.patience.max(1) {
             break;
+        }
+    }
+    if let Some((sum, n)) = summed.filter(|s| s.1 > 1) {
+        let mean = sum
+            .iter()
+            .map(|t| t / n as f64)
+            .collect::<candle_core::Result<Vec<_>>>()?;
+        for ((_, var), t) in named.iter().zip(&mean) {
+            var.set(t)?;
+        }
+        let mut logits = Vec::new();
+        let evaluated = evaluate(
+            td,
+            &mut input,
+            kind,
+            &network.net,
+            val,
+            &val_keys,
+            settings.calibrate.then_some(&mut logits),
+        )?;
+        if is_better(
+            settings.selection,
+            evaluated,
+            best.as_ref().and_then(|b| b.0),
+        ) {
+            result.averaged_epochs = n;
+            result.val_loss = evaluated.map(|e| e.loss);
+            result.val_accuracy = evaluated.map(|e| e.accuracy);
+            result.val_error_m = evaluated.map(|e| e.error_m);
+            best = Some((evaluated, mean, logits));
         }
     }
     if let Some((_, snapshot, logits)) = best {

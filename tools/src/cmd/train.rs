@@ -166,6 +166,11 @@ pub struct TrainArgs {
     /// p_v the mean of theirs (an ensemble), 1–8 [default: robust 2, paper 1].
     #[arg(long)]
     pub visual_members: Option<usize>,
+    /// Over how many of the last epochs each network's weights are averaged, the mean kept
+    /// when it validates better than the best epoch (stochastic weight averaging; 0: none)
+    /// [default: robust 4, paper 0].
+    #[arg(long)]
+    pub average_epochs: Option<usize>,
     /// M, RSSI scans per query.
     #[arg(long, default_value_t = DEFAULT_SCANS_PER_QUERY)]
     pub scans_per_query: usize,
@@ -189,7 +194,8 @@ pub struct TrainArgs {
     #[arg(long, value_enum, default_value_t = PaddingArg::ZeroRows)]
     pub padding: PaddingArg,
     /// CPU threads for the convolutions and input making [default: the global --threads,
-    /// else RAYON_NUM_THREADS, else every core]; the model is the same whatever the count.
+    /// else WIVI_THREADS, else RAYON_NUM_THREADS, else every core]; the model is the same
+    /// whatever the count.
     #[arg(long)]
     pub threads: Option<usize>,
 }
@@ -280,6 +286,7 @@ impl TrainArgs {
             viewpoint_m: self.viewpoint_m,
             label_spread_m: self.label_spread_m,
             visual_members: self.visual_members,
+            average_epochs: self.average_epochs,
         }
         .apply(&mut s);
         s
@@ -345,9 +352,9 @@ fn print(p: &Progress) {
                 ));
             }
             println!(
-                "{} {how}: kept epoch {} of {}, {val}",
+                "{} {how}: kept {} of {}, {val}",
                 net.member_name(*member),
-                result.best_epoch,
+                result.kept(),
                 result.epochs_run
             );
         }

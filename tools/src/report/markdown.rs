@@ -397,7 +397,7 @@ pub fn report_md(
         photo_groups,
     ));
     s.push_str(
-        "| network | epochs run | kept epoch | training samples | validation accuracy | \
+        "| network | epochs run | kept weights | training samples | validation accuracy | \
          validation error | temperature T | ECE before → after |\n\
          |---|---:|---:|---:|---:|---:|---:|---:|\n",
     );
@@ -416,7 +416,7 @@ pub fn report_md(
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
             n.name.member_name(n.member),
             r.epochs_run,
-            r.best_epoch,
+            r.kept(),
             r.train_samples,
             opt(r.val_accuracy, pct),
             opt(r.val_error_m, |v| format!("{v:.2} m")),
