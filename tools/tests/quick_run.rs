@@ -124,6 +124,29 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
         md.contains("p_v the mean of 2 f_v networks") && md.contains("\n| f_v.1 | "),
         "{md}"
     );
+    // The report says which weights each network kept, as model.json does: the weights of
+    // the last epochs averaged where that validated better, else one epoch's.
+    assert!(
+        md.contains("or the mean of the last 4 epochs' weights where it validates better"),
+        "{md}"
+    );
+    let model = json(&two.join("model"), "model.json");
+    for n in model["networks"].as_array().unwrap() {
+        let r = &n["result"];
+        let run = r["epochs_run"].as_u64().unwrap();
+        let kept = match r["averaged_epochs"].as_u64() {
+            Some(a) => format!("the mean of epochs {}–{run}", run + 1 - a),
+            None => format!("epoch {}", r["best_epoch"]),
+        };
+        let name = match n["member"].as_u64() {
+            Some(m) => format!("f_v.{m}"),
+            None => n["name"].as_str().unwrap().to_string(),
+        };
+        assert!(
+            md.contains(&format!("\n| {name} | {run} | {kept} | ")),
+            "{name}: {md}"
+        );
+    }
     assert!(
         rmse("double_layer") < rmse("wifi"),
         "double_layer RMSE {} m is not below wifi's {} m",

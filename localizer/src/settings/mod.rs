@@ -149,9 +149,8 @@ pub struct TrainSettings {
     pub visual_members: usize,
     /// Over how many of the last epochs each network's weights are averaged (stochastic
     /// weight averaging: Izmailov et al., "Averaging weights leads to wider optima and better
-    /// generalization", UAI 2018): the weights after each of the epochs `epochs − N + 1 …
-    /// epochs` (all of them when N ≥ `epochs`; those reached, if training stops sooner) are
-    /// summed and divided by their
+    /// generalization", UAI 2018): the weights after each of the last N epochs run (all of
+    /// them when fewer ran; early stopping ends the run) are summed and divided by their
     /// count, and the mean is kept when the selection rule prefers it to the best single
     /// epoch on the held-out samples (always, with `selection = "last"`). With a constant
     /// learning rate the last epochs' weights wander around a minimum of the training loss;

@@ -426,8 +426,8 @@ pub fn fit(
     let warmup_steps = settings.warmup_epochs * train.len().div_ceil(batch_size);
     let total_steps = settings.epochs * train.len().div_ceil(batch_size);
     let mut step = 0usize;
-    // The sum of the last `average_epochs` epochs' weights and how many were added.
-    let mut summed: Option<(Vec<Tensor>, usize)> = None;
+    // The weights after each of the last `average_epochs` epochs run, oldest first.
+    let mut recent: std::collections::VecDeque<Vec<Tensor>> = Default::default();
     let mut lr = settings.learning_rate;
     for epoch in 1..=settings.epochs {
         order.shuffle(&mut rng);
@@ -503,21 +503,16 @@ pub fn fit(
             stale += 1;
         }
         result.epochs_run = epoch;
-        if settings.average_epochs > 1 && epoch + settings.average_epochs > settings.epochs {
-            let now = named
-                .iter()
-                .map(|(_, v)| v.as_tensor().copy())
-                .collect::<candle_core::Result<Vec<_>>>()?;
-            summed = Some(match summed.take() {
-                None => (now, 1),
-                Some((sum, n)) => (
-                    sum.iter()
-                        .zip(&now)
-                        .map(|(a, b)| a + b)
-                        .collect::<candle_core::Result<Vec<_>>>()?,
-                    n + 1,
-                ),
-            });
+        if settings.average_epochs > 1 {
+            if recent.len() == settings.average_epochs {
+                recent.pop_front();
+            }
+            recent.push_back(
+                named
+                    .iter()
+                    .map(|(_, v)| v.as_tensor().copy())
+                    .collect::<candle_core::Result<Vec<_>>>()?,
+            );
         }
         progress(&EpochReport {
             net: kind,
@@ -538,7 +533,16 @@ pub fn fit(
             break;
         }
     }
-    if let Some((sum, n)) = summed.filter(|s| s.1 > 1) {
+    if recent.len() > 1 {
+        let n = recent.len();
+        let mut sum = recent.pop_front().expect("two or more");
+        for later in &recent {
+            sum = sum
+                .iter()
+                .zip(later)
+                .map(|(a, b)| a + b)
+                .collect::<candle_core::Result<Vec<_>>>()?;
+        }
         let mean = sum
             .iter()
             .map(|t| t / n as f64)

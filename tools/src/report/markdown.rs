@@ -267,6 +267,17 @@ fn training_rows(
             st.patience
         ),
     };
+    let selection = match st.average_epochs {
+        0 | 1 => selection,
+        n if st.val_fraction > 0.0 && st.selection != Selection::Last => format!(
+            "{selection}, or the mean of the last {n} epochs' weights where it validates better \
+             (stochastic weight averaging, Izmailov et al., UAI 2018)"
+        ),
+        n => format!(
+            "the mean of the last {n} epochs' weights kept (stochastic weight averaging, \
+             Izmailov et al., UAI 2018)"
+        ),
+    };
     let w = &st.wifi_augment;
     let p = &st.photo_augment;
     let wifi = if w.is_active() {
