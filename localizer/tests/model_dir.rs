@@ -126,6 +126,36 @@ fn a_model_from_before_the_label_spread_setting_reads_as_one_hot_training() {
 }
 
 #[test]
+fn a_model_from_before_weight_averaging_reads_as_trained_without_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (mut model, old) = saved_and_read_without(&tmp.path().join("model"), |m| {
+        format!("\"average_epochs\": {},", m.config.training.average_epochs)
+    });
+    assert_eq!(old.config.training.average_epochs, 0);
+    model.config.training.average_epochs = 0;
+    assert_eq!(old.config, model.config);
+    // A result with `averaged_epochs` beyond the epochs run is refused, naming the field.
+    let dir = tmp.path().join("model");
+    let path = dir.join("model.json");
+    let json = fs::read_to_string(&path).unwrap();
+    let runs = "\"epochs_run\": ";
+    let at = json.find(runs).unwrap() + runs.len();
+    let end = at + json[at..].find(',').unwrap();
+    let bad = format!(
+        "{}{}, \"averaged_epochs\": 99{}",
+        &json[..at],
+        &json[at..end],
+        &json[end..]
+    );
+    fs::write(&path, bad).unwrap();
+    let e = Model::load(&dir).unwrap_err().to_string();
+    assert!(
+        e.contains("model.json") && e.contains("averaged_epochs") && e.contains("beyond"),
+        "{e}"
+    );
+}
+
+#[test]
 fn a_model_from_before_ensembles_reads_as_one_f_v_and_one_member_is_written_as_before() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("model");
