@@ -20,8 +20,9 @@ pub enum Recipe {
     /// recorded, no validation, the last epoch kept, the softmax taken as it comes.
     Paper,
     /// wivi's default: WiFi and photo augmentation drawn afresh for every sample, a
-    /// validation split by groups, the epoch of the smallest validation error in metres kept,
-    /// each network's logits temperature-scaled on the held-out groups.
+    /// validation split by groups, the epoch of the smallest validation error in metres kept
+    /// (or the mean of the last epochs' weights where it validates better), two `f_v`
+    /// averaged, each network's logits temperature-scaled on the held-out groups.
     #[default]
     Robust,
 }

@@ -33,7 +33,7 @@ pub enum PaddingArg {
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum RecipeArg {
     /// Augmented WiFi and photos, a validation split, the epoch of the smallest validation
-    /// error, calibrated likelihoods.
+    /// error or the mean of the last epochs' weights, calibrated likelihoods.
     Robust,
     /// The paper's training: the survey as recorded, no validation, the last epoch.
     Paper,

@@ -324,7 +324,7 @@ fn training_rows(
         st.recipe,
         match st.recipe {
             Recipe::Paper => "the paper's training as written",
-            Recipe::Robust => "wivi's default: augmentation, soft targets, validation, calibration",
+            Recipe::Robust => "wivi's default: augmentation, soft targets, validation, weight averaging, calibration",
         },
         st.epochs,
         st.batch_size,
