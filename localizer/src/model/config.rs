@@ -114,7 +114,8 @@ pub struct TrainResult {
     pub calibration: Option<Calibration>,
     /// How many epochs' weights were averaged into the kept weights, the last ones run
     /// (`epochs_run − n + 1 … epochs_run`; [`TrainSettings::average_epochs`]); 0: the
-    /// weights of `best_epoch` alone. The validation figures above are the kept weights'.
+    /// weights of `best_epoch` alone. The validation figures above are the kept weights';
+    /// the training loss and accuracy are `best_epoch`'s (the mean was never trained on).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub averaged_epochs: usize,
 }

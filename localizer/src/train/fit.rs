@@ -1,6 +1,7 @@
 //! Training one network: seeded initialization and shuffles, AdamW on mini-batches of
 //! cross-entropy over augmented samples, validation after every epoch, early stopping and the
-//! kept epoch by the selection rule, then temperature scaling on the held-out samples.
+//! kept epoch by the selection rule (or the mean of the last epochs' weights where it
+//! validates better), then temperature scaling on the held-out samples.
 
 use super::association::{Association, Sample};
 use super::augment::{perturb_photos, perturb_wifi, sample_key, SampleRng};
