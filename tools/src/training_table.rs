@@ -222,6 +222,11 @@ mod tests {
         assert_eq!(s.seed, seeds.training);
         assert!(!s.wifi_only);
         assert!(settings_of(&spec, &test, 0, &seeds).wifi_only);
+        assert_eq!(s.average_epochs, d.average_epochs);
+        // A field given reaches the settings.
+        let spec: TrainingSpec = toml::from_str("average_epochs = 0").unwrap();
+        assert_eq!(settings_of(&spec, &test, 100, &seeds).average_epochs, 0);
+        assert!(toml::from_str::<TrainingSpec>("average_epochs = -1").is_err());
     }
 
     #[test]
