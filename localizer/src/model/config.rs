@@ -70,7 +70,7 @@ pub struct NetworkEntry {
     /// [`TrainSettings::visual_members`] of them, the others one): members of a network are
     /// listed in order and their outputs averaged. Absent for the first (and in models from
     /// before ensembles): 0.
-    #[serde(default, skip_serializing_if = "is_first")]
+    #[serde(default, skip_serializing_if = "is_zero")]
     pub member: usize,
     /// Weights file, relative to the model directory.
     pub file: String,
@@ -80,9 +80,10 @@ pub struct NetworkEntry {
     pub result: TrainResult,
 }
 
-/// Whether `member` is the first one (not written in `model.json`).
-fn is_first(member: &usize) -> bool {
-    *member == 0
+/// Whether a count or index is 0: the value `model.json` leaves out (a network's first
+/// member; no averaged epochs), as files from before those fields read.
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// The outcome of training one network (deterministic: no timings, so that the same inputs
@@ -118,11 +119,6 @@ pub struct TrainResult {
     /// the training loss and accuracy are `best_epoch`'s (the mean was never trained on).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub averaged_epochs: usize,
-}
-
-/// Whether a count is 0 (left out of `model.json`, as before it existed).
-fn is_zero(n: &usize) -> bool {
-    *n == 0
 }
 
 impl TrainResult {

@@ -288,8 +288,8 @@ struct Validation {
     error_m: f64,
 }
 
-/// Validation figures of `net` over `samples` (perturbed by `keys`, if any) and, when
-/// `logits` is given, every sample's logits appended to it; `None` when there are no samples.
+/// Validation figures of `net` over `samples` (perturbed by `keys`, if any; `None` when there
+/// are no samples) and, with `keep_logits`, every sample's logits in order (else none).
 fn evaluate(
     td: &TrainData,
     input: &mut [InputBuilder],
@@ -297,10 +297,11 @@ fn evaluate(
     net: &impl Module,
     samples: &[Sample],
     keys: &[u64],
-    mut logits: Option<&mut Vec<f32>>,
-) -> candle_core::Result<Option<Validation>> {
+    keep_logits: bool,
+) -> candle_core::Result<(Option<Validation>, Vec<f32>)> {
+    let mut logits = Vec::new();
     if samples.is_empty() {
-        return Ok(None);
+        return Ok((None, logits));
     }
     let cells = &td.config.cells;
     let (mut loss, mut right, mut error) = (0.0, 0, 0.0);
@@ -325,17 +326,30 @@ fn evaluate(
             let (a, b) = (&cells[s.cell], &cells[p as usize]);
             error += (a.x_m - b.x_m).hypot(a.y_m - b.y_m);
         }
-        if let Some(all) = logits.as_deref_mut() {
-            all.extend(out.flatten_all()?.to_vec1::<f32>()?);
+        if keep_logits {
+            logits.extend(out.flatten_all()?.to_vec1::<f32>()?);
         }
         Ok(())
     })?;
     let n = samples.len() as f64;
-    Ok(Some(Validation {
+    let v = Validation {
         loss: loss / n,
         accuracy: right as f64 / n,
         error_m: error / n,
-    }))
+    };
+    Ok((Some(v), logits))
+}
+
+/// A copy of the variables' current values, in `named`'s order.
+fn weights_now(named: &[(String, Var)]) -> candle_core::Result<Vec<Tensor>> {
+    named.iter().map(|(_, v)| v.as_tensor().copy()).collect()
+}
+
+/// Records the kept weights' validation figures in `result`.
+fn record_validation(result: &mut TrainResult, v: Option<Validation>) {
+    result.val_loss = v.map(|e| e.loss);
+    result.val_accuracy = v.map(|e| e.accuracy);
+    result.val_error_m = v.map(|e| e.error_m);
 }
 
 /// Whether validation figures `v` beat the best so far, `best`, by the rule `selection`
@@ -423,6 +437,11 @@ pub fn fit(
     } else {
         Vec::new()
     };
+    // The held-out samples' figures of the weights now in `net`, and their logits for
+    // calibration.
+    let held_out = |input: &mut [InputBuilder], net: &crate::nets::LeNet| {
+        evaluate(td, input, kind, net, val, &val_keys, settings.calibrate)
+    };
     let targets = soft_targets(&c.cells, settings.label_spread_m)?;
     let warmup_steps = settings.warmup_epochs * train.len().div_ceil(batch_size);
     let total_steps = settings.epochs * train.len().div_ceil(batch_size);
@@ -472,34 +491,19 @@ pub fn fit(
         let n = train.len().max(1) as f64;
         // With calibration, the epoch's held-out logits are kept with its weights, so that the
         // temperature is fitted without another pass.
-        let mut logits = Vec::new();
-        let evaluated = evaluate(
-            td,
-            &mut input,
-            kind,
-            &network.net,
-            val,
-            &val_keys,
-            settings.calibrate.then_some(&mut logits),
-        )?;
+        let (evaluated, logits) = held_out(&mut input, &network.net)?;
         let is_best = is_better(
             settings.selection,
             evaluated,
             best.as_ref().and_then(|b| b.0),
         );
         if is_best {
-            let snapshot = named
-                .iter()
-                .map(|(_, v)| v.as_tensor().copy())
-                .collect::<candle_core::Result<Vec<_>>>()?;
-            best = Some((evaluated, snapshot, logits));
+            best = Some((evaluated, weights_now(&named)?, logits));
             stale = 0;
             result.best_epoch = epoch;
             result.train_loss = loss / n;
             result.train_accuracy = right as f64 / n;
-            result.val_loss = evaluated.map(|e| e.loss);
-            result.val_accuracy = evaluated.map(|e| e.accuracy);
-            result.val_error_m = evaluated.map(|e| e.error_m);
+            record_validation(&mut result, evaluated);
         } else {
             stale += 1;
         }
@@ -508,12 +512,7 @@ pub fn fit(
             if recent.len() == settings.average_epochs {
                 recent.pop_front();
             }
-            recent.push_back(
-                named
-                    .iter()
-                    .map(|(_, v)| v.as_tensor().copy())
-                    .collect::<candle_core::Result<Vec<_>>>()?,
-            );
+            recent.push_back(weights_now(&named)?);
         }
         progress(&EpochReport {
             net: kind,
@@ -551,25 +550,14 @@ pub fn fit(
         for ((_, var), t) in named.iter().zip(&mean) {
             var.set(t)?;
         }
-        let mut logits = Vec::new();
-        let evaluated = evaluate(
-            td,
-            &mut input,
-            kind,
-            &network.net,
-            val,
-            &val_keys,
-            settings.calibrate.then_some(&mut logits),
-        )?;
+        let (evaluated, logits) = held_out(&mut input, &network.net)?;
         if is_better(
             settings.selection,
             evaluated,
             best.as_ref().and_then(|b| b.0),
         ) {
             result.averaged_epochs = n;
-            result.val_loss = evaluated.map(|e| e.loss);
-            result.val_accuracy = evaluated.map(|e| e.accuracy);
-            result.val_error_m = evaluated.map(|e| e.error_m);
+            record_validation(&mut result, evaluated);
             best = Some((evaluated, mean, logits));
         }
     }
