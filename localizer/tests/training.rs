@@ -265,6 +265,43 @@ fn f_w_learns_cells_from_wifi_and_localizes_new_queries() {
 }
 
 #[test]
+fn pooled_standardization_stores_one_scale_for_every_ap_and_f_w_learns_with_it() {
+    let data = synthetic::dataset(&wifi_survey());
+    let mut settings = quick(true);
+    settings.features.standardize = Standardize::Pooled;
+    let mut model = train(&data, Path::new("s"), &settings, &mut silent).unwrap();
+    let stats = model.config.ap_stats.clone().unwrap();
+    // One mean and one deviation, repeated for every AP, and not the per-AP ones.
+    let per_ap = plan(&data, Path::new("s"), &quick(true))
+        .unwrap()
+        .config
+        .ap_stats
+        .unwrap();
+    assert_eq!(stats.mean_dbm.len(), model.config.k);
+    assert!(stats.mean_dbm.iter().all(|&m| m == stats.mean_dbm[0]));
+    assert!(stats.std_db.iter().all(|&d| d == stats.std_db[0]));
+    assert_ne!(stats, per_ap);
+    assert_eq!(stats, per_ap.pooled());
+    let r = &model.config.networks[0].result;
+    assert!(r.val_accuracy.unwrap() >= 0.9, "{r:?}");
+    // The saved model reads back as pooled and predicts as before.
+    let dir = tempfile::tempdir().unwrap();
+    model.save(dir.path()).unwrap();
+    let loaded = Model::load(dir.path()).unwrap();
+    assert_eq!(loaded.config.features.standardize, Standardize::Pooled);
+    let q = synthetic::dataset(&Synth {
+        scans: 10,
+        per_cell: 4,
+        kind: DatasetKind::Query,
+        seed: 9,
+        ..wifi_survey()
+    });
+    let hits = hit_rate(&loaded, &q, |l| &l.p_w);
+    assert!(hits >= 0.9, "hit rate {hits}");
+    assert_eq!(hits, hit_rate(&model, &q, |l| &l.p_w));
+}
+
+#[test]
 fn the_three_networks_learn_and_photos_carry_the_visual_ones() {
     let data = synthetic::dataset(&visual_survey());
     let model = train(&data, Path::new("s"), &quick(false), &mut silent).unwrap();

@@ -20,18 +20,31 @@ use wivi_localizer::import::uji::{self, Split, UjiOptions};
 use wivi_localizer::methods::{parse, Fingerprints};
 use wivi_localizer::train::{train, Progress, Recipe, TrainSettings};
 
+/// The value of the environment variable `name`, if it is set and parses.
+fn env<T: std::str::FromStr>(name: &str) -> Option<T> {
+    std::env::var(name).ok().and_then(|v| v.parse().ok())
+}
+
 /// `WIVI_UJI_M`: scans per query M for training and for the test queries (default 1).
 fn scans_per_query_override() -> Option<usize> {
-    std::env::var("WIVI_UJI_M")
+    env("WIVI_UJI_M")
+}
+
+/// `WIVI_UJI_MONTHS`: the months whose test sets are evaluated, comma-separated (default
+/// `1,4`; months 02 and 03 are where settings are chosen, 04 is reported).
+fn test_months() -> Vec<u32> {
+    std::env::var("WIVI_UJI_MONTHS")
         .ok()
-        .and_then(|v| v.parse().ok())
+        .map(|v| v.split(',').filter_map(|m| m.trim().parse().ok()).collect())
+        .unwrap_or_else(|| vec![1, 4])
 }
 
 /// The training settings of this evaluation: the default (robust) recipe; for experiments
 /// `WIVI_UJI_RECIPE=paper` the paper's, `WIVI_UJI_AP_VANISH` the largest share of vanished
 /// APs, `WIVI_UJI_MAX_APS` and `WIVI_UJI_SIDE` the AP count and input side,
-/// `WIVI_UJI_STANDARDIZE=per-query` the standardization (default: survey statistics),
-/// `WIVI_UJI_M` the scans per query.
+/// `WIVI_UJI_STANDARDIZE=per-query` or `pooled` the standardization (default: survey statistics),
+/// `WIVI_UJI_M` the scans per query, `WIVI_UJI_SPREAD` the label spread,
+/// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS` and `WIVI_UJI_SEED`.
 fn settings() -> TrainSettings {
     let recipe = match std::env::var("WIVI_UJI_RECIPE").as_deref() {
         Ok("paper") => Recipe::Paper,
@@ -44,29 +57,33 @@ fn settings() -> TrainSettings {
         max_aps: 58,
         ..TrainSettings::for_recipe(recipe)
     };
-    if let Some(v) = std::env::var("WIVI_UJI_AP_VANISH")
-        .ok()
-        .and_then(|v| v.parse().ok())
-    {
+    if let Some(v) = env("WIVI_UJI_AP_VANISH") {
         s.wifi_augment.ap_vanish_max = v;
+    }
+    if let Some(v) = env("WIVI_UJI_SPREAD") {
+        s.label_spread_m = v;
+    }
+    if let Some(v) = env("WIVI_UJI_PATIENCE") {
+        s.patience = v;
+    }
+    if let Some(v) = env("WIVI_UJI_EPOCHS") {
+        s.epochs = v;
+    }
+    if let Some(v) = env("WIVI_UJI_SEED") {
+        s.seed = v;
     }
     s.features.standardize = match std::env::var("WIVI_UJI_STANDARDIZE").as_deref() {
         Ok("per-query") => Standardize::PerQuery,
+        Ok("pooled") => Standardize::Pooled,
         _ => Standardize::Survey,
     };
-    if let Some(n) = std::env::var("WIVI_UJI_MAX_APS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-    {
+    if let Some(n) = env("WIVI_UJI_MAX_APS") {
         s.max_aps = n;
     }
     if let Some(m) = scans_per_query_override() {
         s.scans_per_query = m;
     }
-    if let Some(n) = std::env::var("WIVI_UJI_SIDE")
-        .ok()
-        .and_then(|v| v.parse().ok())
-    {
+    if let Some(n) = env("WIVI_UJI_SIDE") {
         s.input_side = Some(n);
     }
     s
@@ -115,7 +132,7 @@ fn the_wifi_network_on_uji_months_01_and_04() {
         .map(|n| parse(n).unwrap())
         .collect();
     let mut wifi_rmse_m = Vec::new();
-    for month in [1, 4] {
+    for month in test_months() {
         let queries = uji::import(&root, &opts(month, Split::Test)).unwrap();
         let predictor = model
             .bind(&queries.manifest, Path::new("uji test"))
@@ -141,7 +158,7 @@ fn the_wifi_network_on_uji_months_01_and_04() {
     // With the default settings, far better than a guess: the reference points span
     // 8.8 m × 12.5 m, and a constant guess at their centroid has an RMSE of 5.3 m on month
     // 04's test points. (Per-query standardization does worse: BENCHMARKS.md.)
-    if s.features.standardize == Standardize::Survey {
+    if s.features.standardize != Standardize::PerQuery {
         for rmse in wifi_rmse_m {
             assert!(rmse.is_finite() && rmse < 4.0, "wifi RMSE {rmse} m");
         }

@@ -74,7 +74,7 @@ pub fn check(spec: &TrainingSpec) -> Result<(), (String, String)> {
             "standardize",
             &spec.standardize,
             |r| named::<Standardize>(r).is_some(),
-            "a choice (choices: \"per_query\", \"survey\")",
+            "a choice (choices: \"per_query\", \"survey\", \"pooled\")",
         ),
         (
             "padding",
@@ -227,6 +227,12 @@ mod tests {
         let spec: TrainingSpec = toml::from_str("average_epochs = 0").unwrap();
         assert_eq!(settings_of(&spec, &test, 100, &seeds).average_epochs, 0);
         assert!(toml::from_str::<TrainingSpec>("average_epochs = -1").is_err());
+        let spec: TrainingSpec = toml::from_str("standardize = \"pooled\"").unwrap();
+        assert!(check(&spec).is_ok());
+        assert_eq!(
+            settings_of(&spec, &test, 100, &seeds).features.standardize,
+            Standardize::Pooled
+        );
     }
 
     #[test]
@@ -289,7 +295,7 @@ mod tests {
             ),
             (
                 "standardize = \"global\"",
-                "\"global\" is not a choice (choices: \"per_query\", \"survey\")",
+                "\"global\" is not a choice (choices: \"per_query\", \"survey\", \"pooled\")",
             ),
             (
                 "padding = \"mirror\"",

@@ -65,6 +65,14 @@ pub enum Standardize {
     /// With the mean and deviation of each AP over all scans of the survey, stored in the
     /// model: `S` keeps each AP's level relative to the whole floor.
     Survey,
+    /// With one mean and one deviation for every AP, pooled over all the model's APs and all
+    /// scans of the survey (stored in the model as each AP's, [`ColumnStats::pooled`]): `S`
+    /// is the RSSI in dB, shifted and scaled alike for every AP, so each AP keeps its level
+    /// relative to the others, as k-NN's Euclidean distance compares them. `survey` divides by
+    /// each AP's own deviation instead, which lifts a rarely heard AP's readings far above
+    /// the rest: on the UJI data an AP heard in 6 % of the scans (mean −99 dBm, σ 3 dB) has
+    /// its readings at up to +7σ.
+    Pooled,
 }
 
 /// How `S` and its spectrum are made square when M ≠ K.

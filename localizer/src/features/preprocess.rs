@@ -52,6 +52,28 @@ impl ColumnStats {
     }
 }
 
+impl ColumnStats {
+    /// The same mean and deviation for every AP: those of all the APs' readings together
+    /// (the pooled population: the mean of the means; the deviation from the mean of each
+    /// AP's variance plus its mean's squared distance to the pooled mean).
+    pub fn pooled(&self) -> ColumnStats {
+        let k = self.mean_dbm.len();
+        let n = k.max(1) as f64;
+        let mean = self.mean_dbm.iter().map(|&m| m as f64).sum::<f64>() / n;
+        let var = self
+            .mean_dbm
+            .iter()
+            .zip(&self.std_db)
+            .map(|(&m, &s)| (s as f64).powi(2) + (m as f64 - mean).powi(2))
+            .sum::<f64>()
+            / n;
+        ColumnStats {
+            mean_dbm: vec![mean as f32; k],
+            std_db: vec![var.sqrt() as f32; k],
+        }
+    }
+}
+
 /// A reading in dBm, the floor where the AP was not heard.
 fn reading(v: i16, not_heard: i16, floor_dbm: f32) -> f32 {
     if v == not_heard {
@@ -171,5 +193,30 @@ mod tests {
         // AP 0 at −40 dBm is one deviation above its survey mean; AP 1 was never heard in the
         // survey, so its column carries nothing.
         assert_eq!(s, [1.0, 0.0, 1.0, 0.0]);
+    }
+
+    #[test]
+    fn pooled_statistics_are_those_of_all_readings_and_keep_the_levels_between_aps() {
+        // AP 0 heard at −40 and −60 dBm, AP 1 at −80 and −100 (not heard): all four readings
+        // together have mean −70 and deviation √500.
+        let survey = [-40i16, -80, -60, NH];
+        let pooled = ColumnStats::from_scans([&survey[..]], 2, NH, -100.0).pooled();
+        assert_eq!(pooled.mean_dbm, vec![-70.0, -70.0]);
+        let sd = 500f32.sqrt();
+        assert!(
+            pooled.std_db.iter().all(|&s| (s - sd).abs() < 1e-4),
+            "{pooled:?}"
+        );
+        // A query at −50 and −90 dBm: 40 dB apart before, 40 dB apart after, in one scale.
+        let mut s = [0f32; 2];
+        preprocess(&[-50, -90], 1, 2, NH, -100.0, Some(&pooled), &mut s);
+        assert!(
+            (s[0] - 20.0 / sd).abs() < 1e-5 && (s[1] + 20.0 / sd).abs() < 1e-5,
+            "{s:?}"
+        );
+        // Per AP, each reading is at its own AP's mean: the 40 dB between them are gone.
+        let per_ap = ColumnStats::from_scans([&survey[..]], 2, NH, -100.0);
+        preprocess(&[-50, -90], 1, 2, NH, -100.0, Some(&per_ap), &mut s);
+        assert_eq!(s, [0.0, 0.0]);
     }
 }

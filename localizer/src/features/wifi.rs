@@ -28,7 +28,7 @@ pub struct WifiFeaturizer {
 impl WifiFeaturizer {
     /// A featurizer for `m` scans × `k` APs giving planes of side `side` (resampled from
     /// max(m, k) when different). `stats` are the survey's per-AP statistics, required (and
-    /// only used) with [`Standardize::Survey`].
+    /// only used) with [`Standardize::Survey`] and [`Standardize::Pooled`].
     pub fn new(
         m: usize,
         k: usize,
@@ -39,7 +39,7 @@ impl WifiFeaturizer {
         assert!(m > 0 && k > 0 && side > 0, "empty WiFi matrix or plane");
         let stats = match settings.standardize {
             Standardize::PerQuery => None,
-            Standardize::Survey => {
+            Standardize::Survey | Standardize::Pooled => {
                 let s = stats.expect("survey standardization needs the survey's AP statistics");
                 assert!(
                     s.mean_dbm.len() == k && s.std_db.len() == k,

@@ -275,7 +275,7 @@ impl ModelConfig {
             }
         }
         match (&self.ap_stats, self.features.standardize) {
-            (None, Standardize::Survey) => {
+            (None, Standardize::Survey | Standardize::Pooled) => {
                 return err(
                     "ap_stats",
                     "is missing: survey standardization needs each AP's statistics".into(),

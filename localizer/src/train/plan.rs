@@ -119,7 +119,8 @@ pub fn plan(data: &Dataset, dir: &Path, settings: &TrainSettings) -> Result<Plan
             ),
         ));
     }
-    let ap_stats = (settings.features.standardize == Standardize::Survey).then(|| {
+    let standardize = settings.features.standardize;
+    let ap_stats = (standardize != Standardize::PerQuery).then(|| {
         let selected: Vec<Vec<i16>> = data
             .records
             .iter()
@@ -131,12 +132,17 @@ pub fn plan(data: &Dataset, dir: &Path, settings: &TrainSettings) -> Result<Plan
                     .collect()
             })
             .collect();
-        ColumnStats::from_scans(
+        let per_ap = ColumnStats::from_scans(
             selected.iter().map(|v| v.as_slice()),
             k,
             m.not_heard,
             settings.features.floor_dbm,
-        )
+        );
+        if standardize == Standardize::Pooled {
+            per_ap.pooled()
+        } else {
+            per_ap
+        }
     });
     let kinds: &[NetKind] = if visual {
         &NetKind::ALL

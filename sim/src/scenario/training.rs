@@ -84,7 +84,7 @@ pub struct TrainingSpec {
     pub max_aps: Option<usize>,
     /// RSSI given to an AP not heard, in dBm.
     pub floor_dbm: Option<f32>,
-    /// Where each AP's mean and deviation come from (`per_query`, `survey`).
+    /// Where each AP's mean and deviation come from (`per_query`, `survey`, `pooled`).
     pub standardize: Option<String>,
     /// How the WiFi planes are made square (`zero_rows`, `zero_before_dft`).
     pub padding: Option<String>,

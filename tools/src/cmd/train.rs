@@ -18,6 +18,9 @@ pub enum StandardizeArg {
     PerQuery,
     /// Over the whole survey, stored in the model (keeps each AP's level).
     Survey,
+    /// One mean and deviation for all APs, over the whole survey (keeps each AP's level in
+    /// dB, as k-NN compares them).
+    Pooled,
 }
 
 /// How the WiFi planes are made square when M ≠ K.
@@ -248,6 +251,7 @@ impl TrainArgs {
                 standardize: match self.standardize {
                     StandardizeArg::PerQuery => Standardize::PerQuery,
                     StandardizeArg::Survey => Standardize::Survey,
+                    StandardizeArg::Pooled => Standardize::Pooled,
                 },
                 padding: match self.padding {
                     PaddingArg::ZeroRows => Padding::ZeroRows,

@@ -388,6 +388,7 @@ pub fn report_md(
         match c.features.standardize {
             Standardize::PerQuery => "per-query",
             Standardize::Survey => "survey",
+            Standardize::Pooled => "pooled",
         },
         match c.features.padding {
             Padding::ZeroRows => "zero-row",
