@@ -169,10 +169,15 @@ fn a_model_from_before_ensembles_reads_as_one_f_v_and_one_member_is_written_as_b
     let json = fs::read_to_string(&path).unwrap();
     // One member of each network: no member field, the files of before.
     assert!(!json.contains("\"member\""), "{json}");
-    fs::write(&path, json.replace("\"visual_members\": 1,", "")).unwrap();
+    let before = json
+        .replace("\"visual_members\": 1,", "")
+        .replace("\"wifi_members\": 1,", "");
+    assert!(!before.contains("members"), "{before}");
+    fs::write(&path, before).unwrap();
     let old = Model::load(&dir).unwrap();
     assert_eq!(old.config, model.config);
     assert_eq!(old.config.training.visual_members, 1);
+    assert_eq!(old.config.training.wifi_members, 1);
 }
 
 #[test]
@@ -196,7 +201,7 @@ fn an_ensemble_lists_its_members_in_order_each_with_a_file_of_its_own() {
         serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(json["networks"][2]["member"], 1);
     type Edit = fn(&mut serde_json::Value);
-    let cases: [(Edit, &str); 6] = [
+    let cases: [(Edit, &str); 7] = [
         (
             |v| v["networks"][2]["member"] = 0.into(),
             "networks[2].member: f_v member 0 is listed twice",
@@ -217,6 +222,10 @@ fn an_ensemble_lists_its_members_in_order_each_with_a_file_of_its_own() {
         (
             |v| v["training"]["visual_members"] = 0.into(),
             "training.visual_members: must be at least 1",
+        ),
+        (
+            |v| v["training"]["wifi_members"] = 2.into(),
+            "networks: lists 1 f_w members where training.wifi_members is 2",
         ),
         (
             |v| v["networks"][2]["file"] = "f_v.safetensors".into(),

@@ -547,6 +547,68 @@ fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
 }
 
 #[test]
+fn f_w_members_train_from_their_own_seeds_and_p_w_is_their_mean() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = synthetic::dataset(&wifi_survey());
+    let one = quick(true);
+    assert_eq!(one.wifi_members, 1, "the paper's recipe trains one f_w");
+    let two = TrainSettings {
+        wifi_members: 2,
+        ..one.clone()
+    };
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let mut started = Vec::new();
+    train_into(&data, Path::new("s"), &a, &one, &mut silent).unwrap();
+    train_into(&data, Path::new("s"), &b, &two, &mut |p| {
+        if let Progress::Start { net, member, .. } = p {
+            started.push(net.member_name(*member));
+        }
+    })
+    .unwrap();
+    assert_eq!(started, ["f_w", "f_w.1"]);
+    // The first member is the one-member model's f_w, byte for byte; the second another.
+    assert_same_files(&a, &b, &["f_w.safetensors"]);
+    assert_ne!(
+        fs::read(b.join("f_w.safetensors")).unwrap(),
+        fs::read(b.join("f_w.1.safetensors")).unwrap()
+    );
+    let ensemble = Model::load(&b).unwrap();
+    assert_eq!(ensemble.config.training.wifi_members, 2);
+    let mut second = ensemble.clone();
+    second.networks.remove(0);
+    second.config.networks.remove(0);
+    second.networks[0].member = 0;
+    second.config.networks[0].member = 0;
+    second.config.training.wifi_members = 1;
+    let first = Model::load(&a).unwrap();
+    let q = synthetic::dataset(&Synth {
+        scans: 10,
+        per_cell: 4,
+        kind: DatasetKind::Query,
+        seed: 9,
+        ..wifi_survey()
+    });
+    let predict = |m: &Model| {
+        m.bind(&q.manifest, Path::new("q"))
+            .unwrap()
+            .predict_all(&q.records)
+            .unwrap()
+    };
+    let (e, p0, p1) = (predict(&ensemble), predict(&first), predict(&second));
+    let mut apart = 0.0f32;
+    for ((e, p0), p1) in e.iter().zip(&p0).zip(&p1) {
+        for ((w, w0), w1) in e.p_w.iter().zip(&p0.p_w).zip(&p1.p_w) {
+            assert!(
+                (w - 0.5 * (w0 + w1)).abs() < 1e-6,
+                "{w} against {w0} and {w1}"
+            );
+            apart = apart.max((w0 - w1).abs());
+        }
+    }
+    assert!(apart > 1e-3, "the two members predict the same ({apart})");
+}
+
+#[test]
 fn averaged_weights_are_the_mean_of_the_last_epochs_and_kept_only_when_they_validate_better() {
     let data = synthetic::dataset(&wifi_survey());
     let run = |epochs: usize, average_epochs: usize, selection: Selection| {
@@ -794,6 +856,8 @@ fn settings_out_of_range_are_refused_before_training_naming_the_field() {
         (|s| s.label_spread_m = 50.0, "training.label_spread_m"),
         (|s| s.visual_members = 0, "training.visual_members"),
         (|s| s.visual_members = 9, "training.visual_members"),
+        (|s| s.wifi_members = 0, "training.wifi_members"),
+        (|s| s.wifi_members = 9, "training.wifi_members"),
     ] {
         let mut s = quick(true);
         edit(&mut s);

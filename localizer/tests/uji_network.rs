@@ -44,7 +44,7 @@ fn test_months() -> Vec<u32> {
 /// APs, `WIVI_UJI_MAX_APS` and `WIVI_UJI_SIDE` the AP count and input side,
 /// `WIVI_UJI_STANDARDIZE=per-query` or `pooled` the standardization (default: survey statistics),
 /// `WIVI_UJI_M` the scans per query, `WIVI_UJI_SPREAD` the label spread,
-/// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS` and `WIVI_UJI_SEED`.
+/// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS`, `WIVI_UJI_SEED` and `WIVI_UJI_WIFI_MEMBERS`.
 fn settings() -> TrainSettings {
     let recipe = match std::env::var("WIVI_UJI_RECIPE").as_deref() {
         Ok("paper") => Recipe::Paper,
@@ -71,6 +71,9 @@ fn settings() -> TrainSettings {
     }
     if let Some(v) = env("WIVI_UJI_SEED") {
         s.seed = v;
+    }
+    if let Some(v) = env("WIVI_UJI_WIFI_MEMBERS") {
+        s.wifi_members = v;
     }
     s.features.standardize = match std::env::var("WIVI_UJI_STANDARDIZE").as_deref() {
         Ok("per-query") => Standardize::PerQuery,

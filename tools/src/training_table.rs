@@ -165,6 +165,7 @@ fn apply(spec: &TrainingSpec, base: TrainSettings) -> TrainSettings {
         viewpoint_m: spec.viewpoint_m,
         label_spread_m: spec.label_spread_m,
         visual_members: spec.visual_members,
+        wifi_members: spec.wifi_members,
         average_epochs: spec.average_epochs,
     }
     .apply(&mut s);
@@ -265,6 +266,8 @@ mod tests {
         assert_eq!(field("shade = 1.0"), "shade");
         assert_eq!(field("visual_members = 0"), "visual_members");
         assert_eq!(field("visual_members = 9"), "visual_members");
+        assert_eq!(field("wifi_members = 0"), "wifi_members");
+        assert_eq!(field("wifi_members = 9"), "wifi_members");
         assert_eq!(field("batch_size = 100000"), "batch_size");
         assert_eq!(field("epochs = 3\nwarmup_epochs = 4"), "warmup_epochs");
         assert_eq!(

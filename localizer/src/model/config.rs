@@ -67,7 +67,8 @@ pub struct NetworkEntry {
     /// Which network.
     pub name: NetKind,
     /// Which of the network's ensemble members (0-based; `f_v` has
-    /// [`TrainSettings::visual_members`] of them, the others one): members of a network are
+    /// [`TrainSettings::visual_members`] of them, `f_w` [`TrainSettings::wifi_members`],
+    /// `f_wv` one): members of a network are
     /// listed in order and their outputs averaged. Absent for the first (and in models from
     /// before ensembles): 0.
     #[serde(default, skip_serializing_if = "is_zero")]
@@ -375,6 +376,20 @@ impl ModelConfig {
                 format!(
                     "lists {visual} f_v members where training.visual_members is {}",
                     self.training.visual_members
+                ),
+            );
+        }
+        let wifi = self
+            .networks
+            .iter()
+            .filter(|n| n.name == NetKind::Wifi)
+            .count();
+        if wifi != self.training.wifi_members {
+            return err(
+                "networks",
+                format!(
+                    "lists {wifi} f_w members where training.wifi_members is {}",
+                    self.training.wifi_members
                 ),
             );
         }

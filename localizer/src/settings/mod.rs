@@ -53,6 +53,12 @@ pub const AVERAGE_EPOCHS: usize = 4;
 /// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a quarter of
 /// a default training's time).
 pub const MAX_VISUAL_MEMBERS: usize = 8;
+/// The robust recipe's [`TrainSettings::wifi_members`]: one `f_w`. A second member would
+/// add about a fifth to a default training's time for a network that is already within its
+/// goals on the default scenario; on real radio more members help (BENCHMARKS.md, "Stop 20").
+pub const WIFI_MEMBERS: usize = 1;
+/// Most [`TrainSettings::wifi_members`]: each is a whole `f_w` training.
+pub const MAX_WIFI_MEMBERS: usize = 8;
 
 /// Largest [`TrainSettings::label_spread_m`], in metres: beyond a building's corridor width
 /// the targets no longer say where the sample was.
@@ -147,6 +153,12 @@ pub struct TrainSettings {
     /// from before it existed: 1.
     #[serde(default = "one")]
     pub visual_members: usize,
+    /// How many `f_w` networks are trained, each from its own initialization, shuffles and
+    /// perturbations, and `p_w` is the mean of their calibrated outputs: the ensemble of
+    /// [`TrainSettings::visual_members`] for the WiFi network. The paper trains one. Absent
+    /// in models from before it existed: 1.
+    #[serde(default = "one")]
+    pub wifi_members: usize,
     /// Over how many of the last epochs each network's weights are averaged (stochastic
     /// weight averaging: Izmailov et al., "Averaging weights leads to wider optima and better
     /// generalization", UAI 2018): the weights after each of the last N epochs run (all of
@@ -192,6 +204,7 @@ impl TrainSettings {
                 photo_order_from_deg: 0.0,
                 label_spread_m: 0.0,
                 visual_members: 1,
+                wifi_members: 1,
                 average_epochs: 0,
                 ..TrainSettings::default()
             },
@@ -214,6 +227,7 @@ impl TrainSettings {
             ("scans_per_query", self.scans_per_query),
             ("photos_per_query", self.photos_per_query),
             ("visual_members", self.visual_members),
+            ("wifi_members", self.wifi_members),
         ] {
             if v == 0 {
                 return bad(name, "must be at least 1".into());
@@ -225,6 +239,15 @@ impl TrainSettings {
                 format!(
                     "must be at most {MAX_VISUAL_MEMBERS} (each is a whole f_v training), is {}",
                     self.visual_members
+                ),
+            );
+        }
+        if self.wifi_members > MAX_WIFI_MEMBERS {
+            return bad(
+                "wifi_members",
+                format!(
+                    "must be at most {MAX_WIFI_MEMBERS} (each is a whole f_w training), is {}",
+                    self.wifi_members
                 ),
             );
         }
@@ -402,6 +425,7 @@ impl Default for TrainSettings {
             photo_order_from_deg: PHOTO_ORDER_FROM_DEG,
             label_spread_m: LABEL_SPREAD_M,
             visual_members: VISUAL_MEMBERS,
+            wifi_members: WIFI_MEMBERS,
             average_epochs: AVERAGE_EPOCHS,
             input_side: None,
             features: FeatureSettings::default(),

@@ -341,6 +341,8 @@ pub struct RecipeOverrides {
     pub label_spread_m: Option<f64>,
     /// [`super::TrainSettings::visual_members`].
     pub visual_members: Option<usize>,
+    /// [`super::TrainSettings::wifi_members`].
+    pub wifi_members: Option<usize>,
     /// [`super::TrainSettings::average_epochs`].
     pub average_epochs: Option<usize>,
 }
@@ -361,6 +363,7 @@ impl RecipeOverrides {
         set(&mut s.photo_order_from_deg, self.photo_order_from_deg);
         set(&mut s.label_spread_m, self.label_spread_m);
         set(&mut s.visual_members, self.visual_members);
+        set(&mut s.wifi_members, self.wifi_members);
         set(&mut s.average_epochs, self.average_epochs);
         let (w, p) = (&mut s.wifi_augment, &mut s.photo_augment);
         set(&mut w.ap_vanish_max, self.ap_vanish_max);

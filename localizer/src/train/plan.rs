@@ -152,10 +152,10 @@ pub fn plan(data: &Dataset, dir: &Path, settings: &TrainSettings) -> Result<Plan
     let networks = kinds
         .iter()
         .flat_map(|&kind| {
-            let members = if kind == NetKind::Visual {
-                settings.visual_members
-            } else {
-                1
+            let members = match kind {
+                NetKind::Visual => settings.visual_members,
+                NetKind::Wifi => settings.wifi_members,
+                NetKind::Joint => 1,
             };
             (0..members).map(move |member| NetworkEntry {
                 name: kind,

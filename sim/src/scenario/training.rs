@@ -78,6 +78,8 @@ pub struct TrainingSpec {
     pub viewpoint_m: Option<f64>,
     /// How many `f_v` networks are trained and averaged (an ensemble), 1–8.
     pub visual_members: Option<usize>,
+    /// How many `f_w` networks are trained and averaged (an ensemble), 1–8.
+    pub wifi_members: Option<usize>,
     /// Over how many of the last epochs each network's weights are averaged (0: none).
     pub average_epochs: Option<usize>,
     /// Most APs the model keeps.

@@ -169,6 +169,10 @@ pub struct TrainArgs {
     /// p_v the mean of theirs (an ensemble), 1–8 [default: robust 2, paper 1].
     #[arg(long)]
     pub visual_members: Option<usize>,
+    /// f_w networks trained, each from its own initialization, shuffles and perturbations,
+    /// p_w the mean of theirs (an ensemble), 1–8 [default: robust 1, paper 1].
+    #[arg(long)]
+    pub wifi_members: Option<usize>,
     /// Over how many of the last epochs each network's weights are averaged, the mean kept
     /// when it validates better than the best epoch (stochastic weight averaging; 0: none)
     /// [default: robust 4, paper 0].
@@ -290,6 +294,7 @@ impl TrainArgs {
             viewpoint_m: self.viewpoint_m,
             label_spread_m: self.label_spread_m,
             visual_members: self.visual_members,
+            wifi_members: self.wifi_members,
             average_epochs: self.average_epochs,
         }
         .apply(&mut s);

@@ -102,10 +102,18 @@ pub fn model(exp: &Experiment, survey: &Dataset, console: &Console) -> Result<Mo
         return Ok(model);
     }
     let s = &exp.settings;
-    let nets = match s.visual_members {
-        _ if s.wifi_only => "f_w".to_string(),
-        1 => "f_w, f_v, f_wv".to_string(),
-        m => format!("f_w, f_v ({m} members), f_wv"),
+    let members = |name: &str, m: usize| match m {
+        1 => name.to_string(),
+        m => format!("{name} ({m} members)"),
+    };
+    let nets = if s.wifi_only {
+        members("f_w", s.wifi_members)
+    } else {
+        format!(
+            "{}, {}, f_wv",
+            members("f_w", s.wifi_members),
+            members("f_v", s.visual_members)
+        )
     };
     console.say(format!(
         "training: {nets} into {} (at most {} epochs, {} pairs per point, patience {})",

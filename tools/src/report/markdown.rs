@@ -304,15 +304,22 @@ fn training_rows(
     } else {
         "one-hot: the surveyed cell".into()
     };
-    let ensemble = match st.visual_members {
-        // (A WiFi-only model has no f_v.)
-        _ if photo_groups == 0 => String::new(),
-        1 => String::new(),
-        m => format!(
-            "; p_v the mean of {m} f_v networks, each from its own initialization, shuffles \
+    let members = |m: usize, p: &str, f: &str| {
+        format!(
+            "; {p} the mean of {m} {f} networks, each from its own initialization, shuffles \
              and perturbations (a deep ensemble, Lakshminarayanan et al., NeurIPS 2017)"
-        ),
+        )
     };
+    let mut ensemble = match st.wifi_members {
+        1 => String::new(),
+        m => members(m, "p_w", "f_w"),
+    };
+    match st.visual_members {
+        // (A WiFi-only model has no f_v.)
+        _ if photo_groups == 0 => {}
+        1 => {}
+        m => ensemble.push_str(&members(m, "p_v", "f_v")),
+    }
     format!(
         "| training recipe | `{}` ({}) |\n\
          | training | at most {} epochs, {selection}; batch {}, AdamW {}{}; {pairs} (WiFi group, photo group) \
