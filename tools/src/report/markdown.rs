@@ -249,6 +249,25 @@ fn ordinal(n: usize) -> String {
 }
 
 /// The training rows of the report's summary table: the recipe and what it did.
+/// What the training row says of the networks' ensembles: nothing for single networks, else
+/// "; p_w the mean of N f_w networks, …" and the same for `f_v` (a WiFi-only model has none).
+fn ensembles(st: &TrainSettings, has_photos: bool) -> String {
+    let members = |m: usize, p: &str, f: &str| {
+        format!(
+            "; {p} the mean of {m} {f} networks, each from its own initialization, shuffles \
+             and perturbations (a deep ensemble, Lakshminarayanan et al., NeurIPS 2017)"
+        )
+    };
+    let mut s = String::new();
+    if st.wifi_members > 1 {
+        s.push_str(&members(st.wifi_members, "p_w", "f_w"));
+    }
+    if has_photos && st.visual_members > 1 {
+        s.push_str(&members(st.visual_members, "p_v", "f_v"));
+    }
+    s
+}
+
 fn training_rows(
     st: &TrainSettings,
     pairs: usize,
@@ -304,22 +323,7 @@ fn training_rows(
     } else {
         "one-hot: the surveyed cell".into()
     };
-    let members = |m: usize, p: &str, f: &str| {
-        format!(
-            "; {p} the mean of {m} {f} networks, each from its own initialization, shuffles \
-             and perturbations (a deep ensemble, Lakshminarayanan et al., NeurIPS 2017)"
-        )
-    };
-    let mut ensemble = match st.wifi_members {
-        1 => String::new(),
-        m => members(m, "p_w", "f_w"),
-    };
-    match st.visual_members {
-        // (A WiFi-only model has no f_v.)
-        _ if photo_groups == 0 => {}
-        1 => {}
-        m => ensemble.push_str(&members(m, "p_v", "f_v")),
-    }
+    let ensemble = ensembles(st, photo_groups > 0);
     format!(
         "| training recipe | `{}` ({}) |\n\
          | training | at most {} epochs, {selection}; batch {}, AdamW {}{}; {pairs} (WiFi group, photo group) \
@@ -496,4 +500,30 @@ pub fn report_md(
          method's estimate at each test point.\n- the figures above.\n",
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_training_row_names_each_ensemble_and_a_wifi_only_model_has_no_f_v() {
+        let mut st = TrainSettings::default();
+        assert_eq!((st.wifi_members, st.visual_members), (1, 2));
+        let robust = ensembles(&st, true);
+        assert!(
+            robust.starts_with("; p_v the mean of 2 f_v networks"),
+            "{robust}"
+        );
+        assert!(!robust.contains("p_w"), "{robust}");
+        assert_eq!(ensembles(&st, false), "");
+        st.wifi_members = 3;
+        let both = ensembles(&st, true);
+        assert!(
+            both.starts_with("; p_w the mean of 3 f_w networks"),
+            "{both}"
+        );
+        assert!(both.contains("; p_v the mean of 2 f_v networks"), "{both}");
+        assert!(!ensembles(&st, false).contains("f_v"));
+    }
 }
