@@ -7,10 +7,14 @@
 //! Settings (see [`settings`]): one scan per query (M = 1, like the README's k-NN figure),
 //! each AP standardized with its survey mean and deviation (with M = 1, per-query
 //! standardization would leave nothing: every column of a 1×K matrix is constant), the 58
-//! APs heard in the most survey scans (the paper's K = 58; the plan's default of 128 did
-//! worse on month 04 and trains 6 times slower: BENCHMARKS.md), input side K. Errors are
-//! 2-D, floors apart, as in the README's figure. The data: `$WIVI_UJI_DIR`, or else
+//! APs heard in the most survey scans (the paper's K = 58; 128 did worse with these
+//! statistics and trains 6 times slower: BENCHMARKS.md), input side K. Errors are 2-D,
+//! floors apart, as in the README's figure. The data: `$WIVI_UJI_DIR`, or else
 //! `shared/data/uji-longterm` beside the repository root; the test fails without it.
+//!
+//! The settings chosen for this data on months 02 and 03 (BENCHMARKS.md, "Stop 20"; about
+//! 30 minutes): `WIVI_UJI_STANDARDIZE=pooled WIVI_UJI_MAX_APS=128 WIVI_UJI_WIFI_MEMBERS=3`,
+//! and `WIVI_UJI_MONTHS=1,2,3,4` to see the months they were chosen on.
 
 use std::path::Path;
 use std::time::Instant;

@@ -233,23 +233,21 @@ impl TrainSettings {
                 return bad(name, "must be at least 1".into());
             }
         }
-        if self.visual_members > MAX_VISUAL_MEMBERS {
-            return bad(
+        for (name, v, max, net) in [
+            (
                 "visual_members",
-                format!(
-                    "must be at most {MAX_VISUAL_MEMBERS} (each is a whole f_v training), is {}",
-                    self.visual_members
-                ),
-            );
-        }
-        if self.wifi_members > MAX_WIFI_MEMBERS {
-            return bad(
-                "wifi_members",
-                format!(
-                    "must be at most {MAX_WIFI_MEMBERS} (each is a whole f_w training), is {}",
-                    self.wifi_members
-                ),
-            );
+                self.visual_members,
+                MAX_VISUAL_MEMBERS,
+                "f_v",
+            ),
+            ("wifi_members", self.wifi_members, MAX_WIFI_MEMBERS, "f_w"),
+        ] {
+            if v > max {
+                return bad(
+                    name,
+                    format!("must be at most {max} (each is a whole {net} training), is {v}"),
+                );
+            }
         }
         if self.pairs_per_point == Some(0) {
             return bad("pairs_per_point", "must be at least 1".into());
