@@ -53,9 +53,11 @@ pub const AVERAGE_EPOCHS: usize = 4;
 /// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a quarter of
 /// a default training's time).
 pub const MAX_VISUAL_MEMBERS: usize = 8;
-/// The robust recipe's [`TrainSettings::wifi_members`]: one `f_w`. A second member would
-/// add about a fifth to a default training's time for a network that is already within its
-/// goals on the default scenario; on real radio more members help (BENCHMARKS.md, "Stop 20").
+/// The robust recipe's [`TrainSettings::wifi_members`]: one `f_w`. On `wivi sweep` days of
+/// the default scenario with three training seeds a second member took `wifi` from 1.14 to
+/// 1.06 m and `double_layer` from 0.93 to 0.90 m, but it adds about 55 s to the default
+/// `wivi run`, too near its 5-minute goal; on UJI three members helped too (BENCHMARKS.md,
+/// "Stop 20").
 pub const WIFI_MEMBERS: usize = 1;
 /// Most [`TrainSettings::wifi_members`]: each is a whole `f_w` training.
 pub const MAX_WIFI_MEMBERS: usize = 8;
