@@ -68,9 +68,8 @@ pub struct NetworkEntry {
     pub name: NetKind,
     /// Which of the network's ensemble members (0-based; `f_v` has
     /// [`TrainSettings::visual_members`] of them, `f_w` [`TrainSettings::wifi_members`],
-    /// `f_wv` one): members of a network are
-    /// listed in order and their outputs averaged. Absent for the first (and in models from
-    /// before ensembles): 0.
+    /// `f_wv` one): members of a network are listed in order and their outputs averaged.
+    /// Absent for the first (and in models from before ensembles): 0.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub member: usize,
     /// Weights file, relative to the model directory.
