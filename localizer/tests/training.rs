@@ -10,12 +10,12 @@ use std::path::Path;
 use wivi_localizer::dataset::DatasetKind;
 use wivi_localizer::features::Standardize;
 use wivi_localizer::model::Model;
-use wivi_localizer::nets::{LeNet, SeededVarMap};
+use wivi_localizer::nets::{LeNet, NetKind, SeededVarMap};
 use wivi_localizer::train::association::associate;
 use wivi_localizer::train::{
     plan, train, train_into, EpochReport, LrSchedule, Progress, Recipe, Selection, TrainSettings,
 };
-use wivi_localizer::Dataset;
+use wivi_localizer::{Dataset, Likelihoods};
 use wivi_test_support::synthetic::{self, Synth};
 
 #[test]
@@ -211,12 +211,8 @@ fn visual_survey() -> Synth {
 fn silent(_: &Progress) {}
 
 /// Share of `queries` whose most likely cell under `p` is their own cell.
-fn hit_rate(model: &Model, q: &Dataset, pick: fn(&wivi_localizer::Likelihoods) -> &[f32]) -> f64 {
-    let l = model
-        .bind(&q.manifest, Path::new("q"))
-        .unwrap()
-        .predict_all(&q.records)
-        .unwrap();
+fn hit_rate(model: &Model, q: &Dataset, pick: fn(&Likelihoods) -> &[f32]) -> f64 {
+    let l = predict(model, q);
     let hits = l
         .iter()
         .zip(&q.records)
@@ -504,12 +500,7 @@ fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
     );
     // p_v is the mean of the members' own (calibrated) outputs; p_w and p_wv are the
     // networks' as they are.
-    let mut second = ensemble.clone();
-    second.networks.remove(1);
-    second.config.networks.remove(1);
-    second.networks[1].member = 0;
-    second.config.networks[1].member = 0;
-    second.config.training.visual_members = 1;
+    let second = second_member_alone(&ensemble, NetKind::Visual);
     let first = Model::load(&a).unwrap();
     let q = synthetic::dataset(&Synth {
         scans: 10,
@@ -520,30 +511,62 @@ fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
         seed: 8,
         ..visual_survey()
     });
-    let predict = |m: &Model| {
-        m.bind(&q.manifest, Path::new("q"))
-            .unwrap()
-            .predict_all(&q.records)
-            .unwrap()
-    };
-    let (e, p0, p1) = (predict(&ensemble), predict(&first), predict(&second));
+    let (e, p0, p1) = (
+        predict(&ensemble, &q),
+        predict(&first, &q),
+        predict(&second, &q),
+    );
     let mut apart = 0.0f32;
     for ((e, p0), p1) in e.iter().zip(&p0).zip(&p1) {
         assert_eq!((&e.p_w, &e.p_wv), (&p0.p_w, &p0.p_wv));
-        let (v, v0, v1) = (
-            e.p_v.as_ref().unwrap(),
-            p0.p_v.as_ref().unwrap(),
-            p1.p_v.as_ref().unwrap(),
-        );
-        for ((v, v0), v1) in v.iter().zip(v0).zip(v1) {
-            assert!(
-                (v - 0.5 * (v0 + v1)).abs() < 1e-6,
-                "{v} against {v0} and {v1}"
-            );
-            apart = apart.max((v0 - v1).abs());
+        fn v(l: &Likelihoods) -> &[f32] {
+            l.p_v.as_deref().unwrap()
         }
+        apart = apart.max(mean_of_two(v(e), v(p0), v(p1)));
     }
     assert!(apart > 1e-3, "the two members predict the same ({apart})");
+}
+
+/// `ensemble` with its two-member network `kind` cut down to its second member, as a
+/// one-member model of it.
+fn second_member_alone(ensemble: &Model, kind: NetKind) -> Model {
+    let mut m = ensemble.clone();
+    let first = m
+        .config
+        .networks
+        .iter()
+        .position(|n| n.name == kind)
+        .unwrap();
+    m.networks.remove(first);
+    m.config.networks.remove(first);
+    m.networks[first].member = 0;
+    m.config.networks[first].member = 0;
+    match kind {
+        NetKind::Wifi => m.config.training.wifi_members = 1,
+        NetKind::Visual => m.config.training.visual_members = 1,
+        NetKind::Joint => panic!("f_wv has no members"),
+    }
+    m
+}
+
+/// `model`'s likelihoods for every record of `q`.
+fn predict(model: &Model, q: &Dataset) -> Vec<Likelihoods> {
+    model
+        .bind(&q.manifest, Path::new("q"))
+        .unwrap()
+        .predict_all(&q.records)
+        .unwrap()
+}
+
+/// Asserts that every entry of `mean` is the mean of those of `a` and `b` (within 1e-6);
+/// returns the largest difference between `a` and `b`.
+fn mean_of_two(mean: &[f32], a: &[f32], b: &[f32]) -> f32 {
+    let mut apart = 0.0f32;
+    for ((m, a), b) in mean.iter().zip(a).zip(b) {
+        assert!((m - 0.5 * (a + b)).abs() < 1e-6, "{m} against {a} and {b}");
+        apart = apart.max((a - b).abs());
+    }
+    apart
 }
 
 #[test]
@@ -574,12 +597,7 @@ fn f_w_members_train_from_their_own_seeds_and_p_w_is_their_mean() {
     );
     let ensemble = Model::load(&b).unwrap();
     assert_eq!(ensemble.config.training.wifi_members, 2);
-    let mut second = ensemble.clone();
-    second.networks.remove(0);
-    second.config.networks.remove(0);
-    second.networks[0].member = 0;
-    second.config.networks[0].member = 0;
-    second.config.training.wifi_members = 1;
+    let second = second_member_alone(&ensemble, NetKind::Wifi);
     let first = Model::load(&a).unwrap();
     let q = synthetic::dataset(&Synth {
         scans: 10,
@@ -588,23 +606,17 @@ fn f_w_members_train_from_their_own_seeds_and_p_w_is_their_mean() {
         seed: 9,
         ..wifi_survey()
     });
-    let predict = |m: &Model| {
-        m.bind(&q.manifest, Path::new("q"))
-            .unwrap()
-            .predict_all(&q.records)
-            .unwrap()
-    };
-    let (e, p0, p1) = (predict(&ensemble), predict(&first), predict(&second));
-    let mut apart = 0.0f32;
-    for ((e, p0), p1) in e.iter().zip(&p0).zip(&p1) {
-        for ((w, w0), w1) in e.p_w.iter().zip(&p0.p_w).zip(&p1.p_w) {
-            assert!(
-                (w - 0.5 * (w0 + w1)).abs() < 1e-6,
-                "{w} against {w0} and {w1}"
-            );
-            apart = apart.max((w0 - w1).abs());
-        }
-    }
+    let (e, p0, p1) = (
+        predict(&ensemble, &q),
+        predict(&first, &q),
+        predict(&second, &q),
+    );
+    let apart = e
+        .iter()
+        .zip(&p0)
+        .zip(&p1)
+        .map(|((e, p0), p1)| mean_of_two(&e.p_w, &p0.p_w, &p1.p_w))
+        .fold(0.0f32, f32::max);
     assert!(apart > 1e-3, "the two members predict the same ({apart})");
 }
 
