@@ -534,7 +534,7 @@ fn model_json_numbers_out_of_range_are_refused_naming_model_json_and_the_field()
         serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
     assert!(json["ap_stats"]["std_db"][3].as_f64().unwrap() > 0.0);
     type Edit = fn(&mut serde_json::Value);
-    let cases: [(Edit, &str); 9] = [
+    let cases: [(Edit, &str); 11] = [
         (
             |v| v["ap_stats"]["std_db"][3] = (-2.0).into(),
             "ap_stats.std_db[3]: must be a deviation in 0…100 dB, is -2",
@@ -572,6 +572,25 @@ fn model_json_numbers_out_of_range_are_refused_naming_model_json_and_the_field()
             },
             "networks[1].result.calibration.temperature: must be in 1…50, the range \
              calibration searches, is 0.01",
+        ),
+        (
+            |v| {
+                v["networks"][1]["result"]["calibration"] = serde_json::json!({
+                    "temperature": 1.0, "samples": 10, "nll_before": 1.0, "nll_after": 1.0,
+                    "ece_before": 0.1, "ece_after": 0.1,
+                    "near_ece_before": 0.2, "near_ece_after": 1.5
+                })
+            },
+            "networks[1].result.calibration.near_ece_after: must be a share in [0, 1], is 1.5",
+        ),
+        (
+            |v| {
+                v["networks"][0]["result"]["calibration"] = serde_json::json!({
+                    "temperature": 1.0, "samples": 10, "nll_before": 1.0, "nll_after": 1.0,
+                    "ece_before": -0.1, "ece_after": 0.1
+                })
+            },
+            "networks[0].result.calibration.ece_before: must be a share in [0, 1], is -0.1",
         ),
         (
             |v| v["training"]["learning_rate"] = 100.0.into(),

@@ -183,6 +183,11 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
         "{c:?}"
     );
     assert_eq!(c.samples, r.val_samples);
+    let near = c.near_ece_before.zip(c.near_ece_after);
+    assert!(
+        near.is_some_and(|(b, a)| (0.0..=1.0).contains(&b) && (0.0..=1.0).contains(&a)),
+        "{c:?}"
+    );
     // The paper's recipe: no validation, the last epoch, T = 1.
     let p = &paper.config.networks[0].result;
     assert_eq!((p.val_samples, p.best_epoch, p.calibration), (0, 12, None));

@@ -161,6 +161,12 @@ impl TrainResult {
                 return Some((name, format!("must be {what}, is {v}")));
             }
         }
+        for (name, v) in self.calibration.iter().flat_map(Calibration::shares) {
+            let Some(v) = v else { continue };
+            if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+                return Some((name, format!("must be a share in [0, 1], is {v}")));
+            }
+        }
         if self.best_epoch > self.epochs_run {
             return Some((
                 "best_epoch",

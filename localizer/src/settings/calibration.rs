@@ -27,4 +27,30 @@ pub struct Calibration {
     pub ece_before: f64,
     /// Expected calibration error after scaling.
     pub ece_after: f64,
+    /// Expected calibration error of the likelihood within [`NEAR_M`] of the pick, before
+    /// scaling: confidence the summed likelihood of the cells near the argmax cell, outcome
+    /// whether the true cell is one of them (`crate::train::calibrate`). What soft targets
+    /// train toward; absent in models from before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub near_ece_before: Option<f64>,
+    /// The same after scaling.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub near_ece_after: Option<f64>,
+}
+
+/// Radius of [`Calibration::near_ece_before`], in metres: a fix within 2 m counts as right
+/// in every report's "≤ 2 m" share, so the likelihood a network gives to the cells within
+/// 2 m of its pick should be the chance that the truth is there.
+pub const NEAR_M: f64 = 2.0;
+
+impl Calibration {
+    /// The figures that must be shares in [0, 1], by their field under a training result.
+    pub fn shares(&self) -> [(&'static str, Option<f64>); 4] {
+        [
+            ("calibration.ece_before", Some(self.ece_before)),
+            ("calibration.ece_after", Some(self.ece_after)),
+            ("calibration.near_ece_before", self.near_ece_before),
+            ("calibration.near_ece_after", self.near_ece_after),
+        ]
+    }
 }

@@ -5,7 +5,7 @@
 
 use super::association::{Association, Sample};
 use super::augment::{perturb_photos, perturb_wifi, sample_key, SampleRng};
-use super::calibrate::calibrate;
+use super::calibrate::{calibrate, near_cells, NEAR_M};
 use super::{LrSchedule, Selection, TrainSettings};
 use crate::dataset::Dataset;
 use crate::model::{InputBuilder, ModelConfig, Network, TrainResult};
@@ -567,7 +567,9 @@ pub fn fit(
         }
         if settings.calibrate && !val.is_empty() {
             let labels: Vec<u32> = val.iter().map(|s| s.cell as u32).collect();
-            result.calibration = calibrate(&logits, c.n_cells, &labels);
+            let near = near_cells(&c.cells, NEAR_M);
+            result.calibration = calibrate(&logits, c.n_cells, &labels)
+                .map(|cal| cal.with_near(&logits, c.n_cells, &labels, &near));
         }
     }
     network.tensors = crate::nets::init::sorted_tensors(&vars);

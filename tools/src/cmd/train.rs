@@ -356,9 +356,13 @@ fn print(p: &Progress) {
                 });
             if let Some(c) = result.calibration {
                 val.push_str(&format!(
-                    ", temperature {:.2} (ECE {:.3} → {:.3})",
+                    ", temperature {:.2} (ECE {:.3} → {:.3}",
                     c.temperature, c.ece_before, c.ece_after
                 ));
+                if let Some((b, a)) = c.near_ece_before.zip(c.near_ece_after) {
+                    val.push_str(&format!("; within 2 m {b:.3} → {a:.3}"));
+                }
+                val.push(')');
             }
             println!(
                 "{} {how}: kept {} of {}, {val}",

@@ -7,6 +7,7 @@ use std::fmt::Write;
 use wivi_localizer::evaluation::Evaluation;
 use wivi_localizer::features::{Padding, Standardize};
 use wivi_localizer::metrics::PaperMethod;
+use wivi_localizer::settings::calibration::Calibration;
 use wivi_localizer::train::association::held_out;
 use wivi_localizer::train::{LrSchedule, Recipe, Selection, TrainSettings};
 
@@ -268,6 +269,29 @@ fn ensembles(st: &TrainSettings, has_photos: bool) -> String {
     s
 }
 
+/// A network's temperature, top-1 ECE and ECE within 2 m as the report's table shows them:
+/// "1 (not calibrated)" and dashes without calibration, a dash for the ECE within 2 m of a
+/// model from before it.
+fn calibration_cells(c: Option<Calibration>) -> (String, String, String) {
+    let before_after = |b: f64, a: f64| format!("{b:.3} → {a:.3}");
+    c.map_or(
+        (
+            "1 (not calibrated)".to_string(),
+            "–".to_string(),
+            "–".to_string(),
+        ),
+        |c| {
+            (
+                format!("{:.2}", c.temperature),
+                before_after(c.ece_before, c.ece_after),
+                c.near_ece_before
+                    .zip(c.near_ece_after)
+                    .map_or("–".to_string(), |(b, a)| before_after(b, a)),
+            )
+        },
+    )
+}
+
 fn training_rows(
     st: &TrainSettings,
     pairs: usize,
@@ -317,7 +341,7 @@ fn training_rows(
     };
     let targets = if st.label_spread_m > 0.0 {
         format!(
-            "soft: each cell of the sample's floor a share ∝ exp(−d²/2σ²), σ = {} m (Díaz & Marathe, CVPR 2019); validation figures and ECE are against the surveyed cell",
+            "soft: each cell of the sample's floor a share ∝ exp(−d²/2σ²), σ = {} m (Díaz & Marathe, CVPR 2019); validation figures and the top-1 ECE are against the surveyed cell",
             st.label_spread_m
         )
     } else {
@@ -421,22 +445,15 @@ pub fn report_md(
     ));
     s.push_str(
         "| network | epochs run | kept weights | training samples | validation accuracy | \
-         validation error | temperature T | ECE before → after |\n\
-         |---|---:|---:|---:|---:|---:|---:|---:|\n",
+         validation error | temperature T | ECE before → after | ECE within 2 m before → after |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for n in &c.networks {
         let r = &n.result;
-        let cal =
-            r.calibration
-                .map_or(("1 (not calibrated)".to_string(), "–".to_string()), |c| {
-                    (
-                        format!("{:.2}", c.temperature),
-                        format!("{:.3} → {:.3}", c.ece_before, c.ece_after),
-                    )
-                });
+        let cal = calibration_cells(r.calibration);
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             n.name.member_name(n.member),
             r.epochs_run,
             r.kept(),
@@ -444,14 +461,17 @@ pub fn report_md(
             opt(r.val_accuracy, pct),
             opt(r.val_error_m, |v| format!("{v:.2} m")),
             cal.0,
-            cal.1
+            cal.1,
+            cal.2
         );
     }
     s.push_str(
         "\nValidation figures are on the survey's held-out groups (the last WiFi groups in time \
          and photo groups in angle of every point, perturbed as training samples are, with \
          draws fixed for the run); ECE is the expected calibration error over 15 confidence \
-         bins.\n",
+         bins of the top likelihood against the surveyed cell; ECE within 2 m takes the \
+         likelihood of the cells within 2 m of the pick against whether the surveyed cell is \
+         one of them, what soft targets train toward.\n",
     );
     let _ = writeln!(
         s,
@@ -505,6 +525,39 @@ pub fn report_md(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_network_table_shows_both_calibration_errors_and_dashes_where_a_model_has_none() {
+        let c = Calibration {
+            temperature: 1.0,
+            samples: 2500,
+            nll_before: 0.7,
+            nll_after: 0.7,
+            ece_before: 0.3956,
+            ece_after: 0.3956,
+            near_ece_before: Some(0.0321),
+            near_ece_after: Some(0.0321),
+        };
+        let cells = |t: &str, a: &str, b: &str| (t.to_string(), a.to_string(), b.to_string());
+        assert_eq!(
+            calibration_cells(Some(c)),
+            cells("1.00", "0.396 → 0.396", "0.032 → 0.032")
+        );
+        let old = Calibration {
+            temperature: 2.5,
+            near_ece_before: None,
+            near_ece_after: None,
+            ..c
+        };
+        assert_eq!(
+            calibration_cells(Some(old)),
+            cells("2.50", "0.396 → 0.396", "–")
+        );
+        assert_eq!(
+            calibration_cells(None),
+            cells("1 (not calibrated)", "–", "–")
+        );
+    }
 
     #[test]
     fn the_training_row_names_each_ensemble_and_a_wifi_only_model_has_no_f_v() {
