@@ -247,7 +247,8 @@ mod tests {
         cells
     }
 
-    /// Logits whose softmax is `shares` at the cells `at` (of `classes`) and a tiny rest.
+    /// Logits of `classes` cells whose softmax is each `(cell, share)` of `at` and about 0
+    /// elsewhere.
     fn logits_of(classes: usize, at: &[(usize, f64)]) -> Vec<f32> {
         let mut row = vec![-30.0f32; classes];
         for &(c, p) in at {
