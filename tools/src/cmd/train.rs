@@ -5,6 +5,7 @@ use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use wivi_localizer::features::{FeatureSettings, Padding, Standardize, DEFAULT_FLOOR_DBM};
 use wivi_localizer::out_dir::check_apart;
+use wivi_localizer::settings::calibration::NEAR_M;
 use wivi_localizer::train::{
     train_into, LrSchedule, Progress, Recipe, RecipeOverrides, Selection, TrainSettings,
     DEFAULT_MAX_APS, DEFAULT_PAIRS_PER_POINT, DEFAULT_PHOTOS_PER_QUERY, DEFAULT_SCANS_PER_QUERY,
@@ -360,7 +361,7 @@ fn print(p: &Progress) {
                     c.temperature, c.ece_before, c.ece_after
                 ));
                 if let Some((b, a)) = c.near_ece_before.zip(c.near_ece_after) {
-                    val.push_str(&format!("; within 2 m {b:.3} → {a:.3}"));
+                    val.push_str(&format!("; within {NEAR_M} m {b:.3} → {a:.3}"));
                 }
                 val.push(')');
             }

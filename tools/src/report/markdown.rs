@@ -7,7 +7,7 @@ use std::fmt::Write;
 use wivi_localizer::evaluation::Evaluation;
 use wivi_localizer::features::{Padding, Standardize};
 use wivi_localizer::metrics::PaperMethod;
-use wivi_localizer::settings::calibration::Calibration;
+use wivi_localizer::settings::calibration::{Calibration, NEAR_M};
 use wivi_localizer::train::association::held_out;
 use wivi_localizer::train::{LrSchedule, Recipe, Selection, TrainSettings};
 
@@ -269,9 +269,9 @@ fn ensembles(st: &TrainSettings, has_photos: bool) -> String {
     s
 }
 
-/// A network's temperature, top-1 ECE and ECE within 2 m as the report's table shows them:
-/// "1 (not calibrated)" and dashes without calibration, a dash for the ECE within 2 m of a
-/// model from before it.
+/// A network's temperature, top-1 ECE and ECE within [`NEAR_M`] as the report's table shows
+/// them: "1 (not calibrated)" and dashes without calibration, a dash for the ECE within
+/// [`NEAR_M`] of a model from before it.
 fn calibration_cells(c: Option<Calibration>) -> (String, String, String) {
     let before_after = |b: f64, a: f64| format!("{b:.3} → {a:.3}");
     c.map_or(
@@ -443,10 +443,11 @@ pub fn report_md(
         wifi_groups,
         photo_groups,
     ));
-    s.push_str(
+    let _ = write!(
+        s,
         "| network | epochs run | kept weights | training samples | validation accuracy | \
-         validation error | temperature T | ECE before → after | ECE within 2 m before → after |\n\
-         |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+         validation error | temperature T | ECE before → after | ECE within {NEAR_M} m before → \
+         after |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
     for n in &c.networks {
         let r = &n.result;
@@ -465,13 +466,14 @@ pub fn report_md(
             cal.2
         );
     }
-    s.push_str(
+    let _ = writeln!(
+        s,
         "\nValidation figures are on the survey's held-out groups (the last WiFi groups in time \
          and photo groups in angle of every point, perturbed as training samples are, with \
          draws fixed for the run); ECE is the expected calibration error over 15 confidence \
-         bins of the top likelihood against the surveyed cell; ECE within 2 m takes the \
-         likelihood of the cells within 2 m of the pick against whether the surveyed cell is \
-         one of them, what soft targets train toward.\n",
+         bins of the top likelihood against the surveyed cell; ECE within {NEAR_M} m takes the \
+         likelihood of the cells within {NEAR_M} m of the pick against whether the surveyed \
+         cell is one of them, what soft targets train toward.",
     );
     let _ = writeln!(
         s,
