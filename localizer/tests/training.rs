@@ -142,13 +142,7 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
         }
     })
     .unwrap();
-    let q = synthetic::dataset(&Synth {
-        scans: 10,
-        per_cell: 4,
-        kind: DatasetKind::Query,
-        seed: 9,
-        ..survey
-    });
+    let q = queries_of(survey);
     let clean = (
         wifi_hits_without(&paper, &q, &[]),
         wifi_hits_without(&robust, &q, &[]),
@@ -191,6 +185,17 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
     // The paper's recipe: no validation, the last epoch, T = 1.
     let p = &paper.config.networks[0].result;
     assert_eq!((p.val_samples, p.best_epoch, p.calibration), (0, 12, None));
+}
+
+/// The test queries of the floor of `survey`: 4 per cell of 10 scans, their own seed.
+fn queries_of(survey: Synth) -> Dataset {
+    synthetic::dataset(&Synth {
+        scans: 10,
+        per_cell: 4,
+        kind: DatasetKind::Query,
+        seed: 9,
+        ..survey
+    })
 }
 
 fn wifi_survey() -> Synth {
@@ -254,13 +259,7 @@ fn f_w_learns_cells_from_wifi_and_localizes_new_queries() {
         .unwrap();
     assert_eq!((r.best_epoch, r.val_loss), (best.epoch, best.val_loss));
     assert_eq!(r.epochs_run, epochs.len());
-    let q = synthetic::dataset(&Synth {
-        scans: 10,
-        per_cell: 4,
-        kind: DatasetKind::Query,
-        seed: 9,
-        ..wifi_survey()
-    });
+    let q = queries_of(wifi_survey());
     let hits = hit_rate(&model, &q, |l| &l.p_w);
     assert!(hits >= 0.9, "hit rate {hits}");
 }
@@ -290,13 +289,7 @@ fn pooled_standardization_stores_one_scale_for_every_ap_and_f_w_learns_with_it()
     model.save(dir.path()).unwrap();
     let loaded = Model::load(dir.path()).unwrap();
     assert_eq!(loaded.config.features.standardize, Standardize::Pooled);
-    let q = synthetic::dataset(&Synth {
-        scans: 10,
-        per_cell: 4,
-        kind: DatasetKind::Query,
-        seed: 9,
-        ..wifi_survey()
-    });
+    let q = queries_of(wifi_survey());
     let hits = hit_rate(&loaded, &q, |l| &l.p_w);
     assert!(hits >= 0.9, "hit rate {hits}");
     assert_eq!(hits, hit_rate(&model, &q, |l| &l.p_w));
@@ -604,13 +597,7 @@ fn f_w_members_train_from_their_own_seeds_and_p_w_is_their_mean() {
     assert_eq!(ensemble.config.training.wifi_members, 2);
     let second = second_member_alone(&ensemble, NetKind::Wifi);
     let first = Model::load(&a).unwrap();
-    let q = synthetic::dataset(&Synth {
-        scans: 10,
-        per_cell: 4,
-        kind: DatasetKind::Query,
-        seed: 9,
-        ..wifi_survey()
-    });
+    let q = queries_of(wifi_survey());
     let (e, p0, p1) = (
         predict(&ensemble, &q),
         predict(&first, &q),
