@@ -161,6 +161,7 @@ fn a_model_from_before_ensembles_reads_as_one_f_v_and_one_member_is_written_as_b
     let dir = tmp.path().join("model");
     let settings = TrainSettings {
         visual_members: 1,
+        wifi_members: 1,
         ..TrainSettings::default()
     };
     let mut model = untrained(&synthetic::dataset(&survey()), &settings);
@@ -185,31 +186,42 @@ fn an_ensemble_lists_its_members_in_order_each_with_a_file_of_its_own() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("model");
     let model = saved(&dir);
+    let training = &model.config.training;
     assert_eq!(
-        model.config.training.visual_members, 2,
+        (training.wifi_members, training.visual_members),
+        (2, 2),
         "the robust default"
     );
+    assert!(dir.join("f_w.1.safetensors").exists());
     assert!(dir.join("f_v.1.safetensors").exists());
     let loaded = Model::load(&dir).unwrap();
     assert_eq!(loaded.config, model.config);
     assert_eq!(
-        loaded.networks.iter().map(|n| n.member).collect::<Vec<_>>(),
-        [0, 0, 1, 0]
+        loaded
+            .networks
+            .iter()
+            .map(|n| n.kind.member_name(n.member))
+            .collect::<Vec<_>>(),
+        ["f_w", "f_w.1", "f_v", "f_v.1", "f_wv"]
     );
     let path = dir.join("model.json");
     let json: serde_json::Value =
         serde_json::from_str(&fs::read_to_string(&path).unwrap()).unwrap();
-    assert_eq!(json["networks"][2]["member"], 1);
+    assert_eq!(json["networks"][3]["member"], 1);
     type Edit = fn(&mut serde_json::Value);
-    let cases: [(Edit, &str); 7] = [
+    let cases: [(Edit, &str); 8] = [
         (
-            |v| v["networks"][2]["member"] = 0.into(),
-            "networks[2].member: f_v member 0 is listed twice",
+            |v| v["networks"][3]["member"] = 0.into(),
+            "networks[3].member: f_v member 0 is listed twice",
         ),
         (
-            |v| v["networks"][2]["member"] = 3.into(),
-            "networks[2].member: is 3 where the next f_v member is 1 (members are listed in \
+            |v| v["networks"][3]["member"] = 3.into(),
+            "networks[3].member: is 3 where the next f_v member is 1 (members are listed in \
              order from 0)",
+        ),
+        (
+            |v| v["networks"][1]["member"] = 0.into(),
+            "networks[1].member: f_w member 0 is listed twice",
         ),
         (
             |v| v["networks"][0]["member"] = 1.into(),
@@ -224,12 +236,12 @@ fn an_ensemble_lists_its_members_in_order_each_with_a_file_of_its_own() {
             "training.visual_members: must be at least 1",
         ),
         (
-            |v| v["training"]["wifi_members"] = 2.into(),
-            "networks: lists 1 f_w members where training.wifi_members is 2",
+            |v| v["training"]["wifi_members"] = 3.into(),
+            "networks: lists 2 f_w members where training.wifi_members is 3",
         ),
         (
-            |v| v["networks"][2]["file"] = "f_v.safetensors".into(),
-            "networks[2].file: \"f_v.safetensors\" is also f_v's: every network has a weights \
+            |v| v["networks"][3]["file"] = "f_v.safetensors".into(),
+            "networks[3].file: \"f_v.safetensors\" is also f_v's: every network has a weights \
              file of its own",
         ),
     ];

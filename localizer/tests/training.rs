@@ -395,12 +395,15 @@ fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_th
     let (data, settings) = small_visual();
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
     train_into(&data, Path::new("s"), &a, &settings, &mut silent).unwrap();
-    // Interrupt the second run after f_v is done.
+    // Interrupt the second run after f_v is done. The networks that read photos are
+    // trained first; f_wv, trained beside f_v, is kept only in its turn, after f_v's
+    // report, so whatever the lanes did the resumed run trains it again.
     interrupt_after(&data, &b, &settings, "f_v");
     assert!(b.join(".partial/f_v.safetensors").exists());
+    assert!(!b.join(".partial/f_wv.safetensors").exists());
     assert_eq!(
         resume(&data, &b, &settings),
-        ["f_w true", "f_v true", "f_wv false"]
+        ["f_v true", "f_wv false", "f_w false"]
     );
     assert!(!b.join(".partial").exists());
     assert_same_files(
@@ -432,6 +435,65 @@ fn the_same_seed_gives_the_same_model_bytes_and_an_interrupted_run_resumes_to_th
     );
 }
 
+/// Every progress report of a training run on `threads` threads, with the throughput
+/// figures (which depend on the machine) left out.
+fn reports(data: &Dataset, out: &Path, settings: &TrainSettings, threads: usize) -> Vec<String> {
+    let mut seen = Vec::new();
+    let settings = TrainSettings {
+        threads: Some(threads),
+        ..settings.clone()
+    };
+    train_into(data, Path::new("s"), out, &settings, &mut |p| {
+        let mut p = p.clone();
+        if let Progress::Epoch(e) = &mut p {
+            (e.samples_per_s, e.input_share) = (0.0, 0.0);
+        }
+        seen.push(format!("{p:?}"));
+    })
+    .unwrap();
+    seen
+}
+
+#[test]
+fn networks_trained_side_by_side_give_the_bytes_and_reports_of_one_after_another() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (data, settings) = small_visual();
+    let (one, three) = (tmp.path().join("one"), tmp.path().join("three"));
+    // One thread: one network after the other. Three threads: one lane for each network.
+    let sequential = reports(&data, &one, &settings, 1);
+    let lanes = reports(&data, &three, &settings, 3);
+    assert_eq!(sequential, lanes);
+    let starts: Vec<_> = lanes.iter().filter(|r| r.starts_with("Start")).collect();
+    assert_eq!(starts.len(), 3, "{lanes:#?}");
+    let epochs = lanes.iter().filter(|r| r.starts_with("Epoch")).count();
+    assert_eq!(epochs, 3 * settings.epochs, "{lanes:#?}");
+    // Each network's reports come together: its start, its epochs, its end.
+    for (i, r) in lanes.iter().enumerate() {
+        let phase = i % (settings.epochs + 2);
+        let kind = if phase == 0 {
+            "Start"
+        } else if phase <= settings.epochs {
+            "Epoch"
+        } else {
+            "Done"
+        };
+        assert!(
+            r.starts_with(kind),
+            "report {i} is not a {kind}: {lanes:#?}"
+        );
+    }
+    assert_same_files(
+        &one,
+        &three,
+        &[
+            "model.json",
+            "f_w.safetensors",
+            "f_v.safetensors",
+            "f_wv.safetensors",
+        ],
+    );
+}
+
 #[test]
 fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
     let tmp = tempfile::tempdir().unwrap();
@@ -454,7 +516,8 @@ fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
         }
     })
     .unwrap();
-    assert_eq!(started, ["f_w", "f_v", "f_v.1", "f_wv"]);
+    // Trained photos first (they take longest), listed in the model's order.
+    assert_eq!(started, ["f_v", "f_v.1", "f_wv", "f_w"]);
     // The first member is the one-member model's f_v, byte for byte (as are f_w and f_wv):
     // adding members changes no other network. The second is another network.
     assert_same_files(
@@ -484,7 +547,7 @@ fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
     interrupt_after(&data, &c, &two, "f_v");
     assert_eq!(
         resume(&data, &c, &two),
-        ["f_w true", "f_v true", "f_v.1 false", "f_wv false"]
+        ["f_v true", "f_v.1 false", "f_wv false", "f_w false"]
     );
     assert_same_files(
         &b,
@@ -900,8 +963,11 @@ fn a_cosine_schedule_anneals_the_rate_after_the_same_warm_up_and_a_constant_one_
         };
         let mut epochs = Vec::new();
         let model = train(&data, Path::new("s"), &s, &mut |p| {
+            // The first f_w's epochs (the robust recipe trains two).
             if let Progress::Epoch(e) = p {
-                epochs.push(e.clone());
+                if e.member == 0 {
+                    epochs.push(e.clone());
+                }
             }
         })
         .unwrap();

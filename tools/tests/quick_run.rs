@@ -119,7 +119,11 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
         md.contains("## What this run shows") && md.contains(&claim),
         "{md}"
     );
-    // The report names the f_v ensemble and gives each member its row.
+    // The report names the f_w and f_v ensembles and gives each member its row.
+    assert!(
+        md.contains("p_w the mean of 2 f_w networks") && md.contains("\n| f_w.1 | "),
+        "{md}"
+    );
     assert!(
         md.contains("p_v the mean of 2 f_v networks") && md.contains("\n| f_v.1 | "),
         "{md}"
@@ -138,9 +142,10 @@ fn quick_run_reports_every_method_and_gives_the_same_bytes_on_one_and_two_thread
             Some(a) => format!("the mean of epochs {}–{run}", run + 1 - a),
             None => format!("epoch {}", r["best_epoch"]),
         };
+        let net = n["name"].as_str().unwrap();
         let name = match n["member"].as_u64() {
-            Some(m) => format!("f_v.{m}"),
-            None => n["name"].as_str().unwrap().to_string(),
+            Some(m) => format!("{net}.{m}"),
+            None => net.to_string(),
         };
         assert!(
             md.contains(&format!("\n| {name} | {run} | {kept} | ")),

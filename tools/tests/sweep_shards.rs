@@ -160,7 +160,7 @@ fn shards_started_together_train_once_and_share_the_model() {
     let trained: Vec<&String> = r
         .first_two
         .iter()
-        .filter(|e| e.contains("training: f_w, f_v"))
+        .filter(|e| e.contains("training: f_w (2 members), f_v"))
         .collect();
     assert_eq!(
         trained.len(),

@@ -53,12 +53,12 @@ pub const AVERAGE_EPOCHS: usize = 4;
 /// Most [`TrainSettings::visual_members`]: each is a whole `f_v` training (about a quarter of
 /// a default training's time).
 pub const MAX_VISUAL_MEMBERS: usize = 8;
-/// The robust recipe's [`TrainSettings::wifi_members`]: one `f_w`. On `wivi sweep` days of
-/// the default scenario with three training seeds a second member took `wifi` from 1.14 to
-/// 1.06 m and `double_layer` from 0.93 to 0.90 m, but it adds about 55 s to the default
-/// `wivi run`, too near its 5-minute goal; on UJI three members helped too (BENCHMARKS.md,
-/// "Stop 20").
-pub const WIFI_MEMBERS: usize = 1;
+/// The robust recipe's [`TrainSettings::wifi_members`]: two `f_w`s. On `wivi sweep` days of
+/// the default scenario with three training seeds (never its test days) the second member
+/// took `wifi` from 1.14 to 1.06 m and `double_layer` from 0.93 to 0.90 m (BENCHMARKS.md,
+/// "Stop 20"); since the networks train side by side it costs the default `wivi run` about
+/// 20 s ("Stop 22"). On UJI three members helped too.
+pub const WIFI_MEMBERS: usize = 2;
 /// Most [`TrainSettings::wifi_members`]: each is a whole `f_w` training.
 pub const MAX_WIFI_MEMBERS: usize = 8;
 
@@ -178,8 +178,10 @@ pub struct TrainSettings {
     pub input_side: Option<usize>,
     /// How the WiFi features are computed.
     pub features: FeatureSettings,
-    /// Threads for the convolution kernels and for making the inputs; `None`: every core.
-    /// Results do not depend on it, so it is not stored in the model.
+    /// Threads for the convolution kernels and for making the inputs, shared out among the
+    /// networks that train side by side (a lane a thread, up to a lane a network);
+    /// `None`: every core. Results do not depend on it, so it is not stored in
+    /// the model.
     #[serde(skip)]
     pub threads: Option<usize>,
 }

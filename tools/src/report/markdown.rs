@@ -564,13 +564,24 @@ mod tests {
     #[test]
     fn the_training_row_names_each_ensemble_and_a_wifi_only_model_has_no_f_v() {
         let mut st = TrainSettings::default();
-        assert_eq!((st.wifi_members, st.visual_members), (1, 2));
+        assert_eq!((st.wifi_members, st.visual_members), (2, 2));
         let robust = ensembles(&st, true);
         assert!(
-            robust.starts_with("; p_v the mean of 2 f_v networks"),
+            robust.starts_with("; p_w the mean of 2 f_w networks"),
             "{robust}"
         );
-        assert!(!robust.contains("p_w"), "{robust}");
+        assert!(
+            robust.contains("; p_v the mean of 2 f_v networks"),
+            "{robust}"
+        );
+        assert!(!ensembles(&st, false).contains("f_v"));
+        st.wifi_members = 1;
+        let one_f_w = ensembles(&st, true);
+        assert!(
+            one_f_w.starts_with("; p_v the mean of 2 f_v networks"),
+            "{one_f_w}"
+        );
+        assert!(!one_f_w.contains("p_w"), "{one_f_w}");
         assert_eq!(ensembles(&st, false), "");
         st.wifi_members = 3;
         let both = ensembles(&st, true);
