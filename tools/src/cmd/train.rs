@@ -201,8 +201,9 @@ pub struct TrainArgs {
     /// How S and its spectrum are made square.
     #[arg(long, value_enum, default_value_t = PaddingArg::ZeroRows)]
     pub padding: PaddingArg,
-    /// CPU threads for the convolutions and input making [default: the global --threads,
-    /// else WIVI_THREADS, else RAYON_NUM_THREADS, else every core]; the model is the same
+    /// CPU threads for the convolutions and input making, shared out among the networks
+    /// that train side by side, one lane a thread [default: the global --threads, else
+    /// WIVI_THREADS, else RAYON_NUM_THREADS, else every core]; the model is the same
     /// whatever the count.
     #[arg(long)]
     pub threads: Option<usize>,
