@@ -253,20 +253,24 @@ fn ordinal(n: usize) -> String {
 /// What the training row says of the networks' ensembles: nothing for single networks, else
 /// "; p_w the mean of N f_w networks, …" and the same for `f_v` (a WiFi-only model has none).
 fn ensembles(st: &TrainSettings, has_photos: bool) -> String {
-    let members = |m: usize, p: &str, f: &str| {
-        format!(
-            "; {p} the mean of {m} {f} networks, each from its own initialization, shuffles \
-             and perturbations (a deep ensemble, Lakshminarayanan et al., NeurIPS 2017)"
-        )
-    };
-    let mut s = String::new();
+    let mut means = Vec::new();
     if st.wifi_members > 1 {
-        s.push_str(&members(st.wifi_members, "p_w", "f_w"));
+        means.push(format!("p_w the mean of {} f_w networks", st.wifi_members));
     }
     if has_photos && st.visual_members > 1 {
-        s.push_str(&members(st.visual_members, "p_v", "f_v"));
+        means.push(format!(
+            "p_v the mean of {} f_v networks",
+            st.visual_members
+        ));
     }
-    s
+    if means.is_empty() {
+        return String::new();
+    }
+    format!(
+        "; {}, each from its own initialization, shuffles and perturbations (a deep \
+         ensemble, Lakshminarayanan et al., NeurIPS 2017)",
+        means.join(" and ")
+    )
 }
 
 /// A network's temperature, top-1 ECE and ECE within [`NEAR_M`] as the report's table shows
@@ -567,13 +571,13 @@ mod tests {
         assert_eq!((st.wifi_members, st.visual_members), (2, 2));
         let robust = ensembles(&st, true);
         assert!(
-            robust.starts_with("; p_w the mean of 2 f_w networks"),
+            robust.starts_with(
+                "; p_w the mean of 2 f_w networks and p_v the mean of 2 f_v networks, each \
+                 from its own initialization"
+            ),
             "{robust}"
         );
-        assert!(
-            robust.contains("; p_v the mean of 2 f_v networks"),
-            "{robust}"
-        );
+        assert_eq!(robust.matches("deep ensemble").count(), 1, "{robust}");
         assert!(!ensembles(&st, false).contains("f_v"));
         st.wifi_members = 1;
         let one_f_w = ensembles(&st, true);
@@ -586,10 +590,9 @@ mod tests {
         st.wifi_members = 3;
         let both = ensembles(&st, true);
         assert!(
-            both.starts_with("; p_w the mean of 3 f_w networks"),
+            both.starts_with("; p_w the mean of 3 f_w networks and p_v the mean of 2 f_v"),
             "{both}"
         );
-        assert!(both.contains("; p_v the mean of 2 f_v networks"), "{both}");
         assert!(!ensembles(&st, false).contains("f_v"));
     }
 }
