@@ -57,7 +57,7 @@ pub const MAX_VISUAL_MEMBERS: usize = 8;
 /// the default scenario with three training seeds (never its test days) the second member
 /// took `wifi` from 1.14 to 1.06 m and `double_layer` from 0.93 to 0.90 m (BENCHMARKS.md,
 /// "Stop 20"); since the networks train side by side it costs the default `wivi run` about
-/// 20 s ("Stop 22"). On UJI three members helped too.
+/// 7 s ("Stop 22"). On UJI three members helped too.
 pub const WIFI_MEMBERS: usize = 2;
 /// Most [`TrainSettings::wifi_members`]: each is a whole `f_w` training.
 pub const MAX_WIFI_MEMBERS: usize = 8;

@@ -251,7 +251,8 @@ fn ordinal(n: usize) -> String {
 
 /// The training rows of the report's summary table: the recipe and what it did.
 /// What the training row says of the networks' ensembles: nothing for single networks, else
-/// "; p_w the mean of N f_w networks, …" and the same for `f_v` (a WiFi-only model has none).
+/// "; p_w the mean of N f_w networks and p_v the mean of M f_v networks, each …", either
+/// part alone where only one network has members (a WiFi-only model has no `f_v`).
 fn ensembles(st: &TrainSettings, has_photos: bool) -> String {
     let mut means = Vec::new();
     if st.wifi_members > 1 {
