@@ -516,7 +516,8 @@ fn f_v_members_train_from_their_own_seeds_resume_and_p_v_is_their_mean() {
         }
     })
     .unwrap();
-    // Trained photos first (they take longest), listed in the model's order.
+    // The networks that read photos are trained first (they take longest); the model
+    // lists its networks in its own order (below).
     assert_eq!(started, ["f_v", "f_v.1", "f_wv", "f_w"]);
     // The first member is the one-member model's f_v, byte for byte (as are f_w and f_wv):
     // adding members changes no other network. The second is another network.
