@@ -237,9 +237,8 @@ fn train_in_lanes(
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel();
     let mut done: Vec<Option<Trained>> = cached.into_iter().map(|c| c.map(Ok)).collect();
-    let taken: Vec<usize> = (0..entries.len()).filter(|&i| done[i].is_some()).collect();
-    for &i in &taken {
-        if let Some(Ok((_, result))) = &done[i] {
+    for (i, taken) in done.iter().enumerate() {
+        if let Some(Ok((_, result))) = taken {
             progress(&done_event(td, i, result, true));
         }
     }

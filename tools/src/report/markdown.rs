@@ -249,7 +249,6 @@ fn ordinal(n: usize) -> String {
     format!("{n}{suffix}")
 }
 
-/// The training rows of the report's summary table: the recipe and what it did.
 /// What the training row says of the networks' ensembles: nothing for single networks, else
 /// "; p_w the mean of N f_w networks and p_v the mean of M f_v networks, each …", either
 /// part alone where only one network has members (a WiFi-only model has no `f_v`).
@@ -297,6 +296,7 @@ fn calibration_cells(c: Option<Calibration>) -> (String, String, String) {
     )
 }
 
+/// The training rows of the report's summary table: the recipe and what it did.
 fn training_rows(
     st: &TrainSettings,
     pairs: usize,
