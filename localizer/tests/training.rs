@@ -677,6 +677,53 @@ fn f_w_members_train_from_their_own_seeds_and_p_w_is_their_mean() {
 }
 
 #[test]
+fn members_on_their_own_folds_hold_out_other_groups_and_member_0_stays_the_same() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = synthetic::dataset(&wifi_survey());
+    let shared = TrainSettings {
+        wifi_members: 2,
+        ..quick(true)
+    };
+    let own = TrainSettings {
+        member_folds: true,
+        ..shared.clone()
+    };
+    // Fold 1 holds out other scans than fold 0, as many, and the same groups are used.
+    let s = Path::new("s");
+    let (f0, f1) = (
+        associate(&data, s, &own, false, 0).unwrap(),
+        associate(&data, s, &own, false, 1).unwrap(),
+    );
+    assert_eq!(f0.scan_groups, f1.scan_groups);
+    assert_eq!(f0.val.len(), f1.val.len());
+    assert!(!f0.val.is_empty());
+    let groups = |v: &[wivi_localizer::train::association::Sample]| {
+        v.iter().map(|s| s.scans).collect::<HashSet<_>>()
+    };
+    assert!(groups(&f0.val).is_disjoint(&groups(&f1.val)));
+    assert!(groups(&f1.val).is_subset(&groups(&f0.train)));
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    let mut sizes = Vec::new();
+    train_into(&data, s, &a, &shared, &mut silent).unwrap();
+    train_into(&data, s, &b, &own, &mut |p| {
+        if let Progress::Start { val_samples, .. } = p {
+            sizes.push(*val_samples);
+        }
+    })
+    .unwrap();
+    assert_eq!(sizes, [f0.val.len(), f1.val.len()]);
+    // Member 0 trains on fold 0 either way; member 1 on another fold is another network.
+    assert_same_files(&a, &b, &["f_w.safetensors"]);
+    assert_ne!(
+        fs::read(a.join("f_w.1.safetensors")).unwrap(),
+        fs::read(b.join("f_w.1.safetensors")).unwrap()
+    );
+    let model = Model::load(&b).unwrap();
+    assert!(model.config.training.member_folds);
+    assert!(!Model::load(&a).unwrap().config.training.member_folds);
+}
+
+#[test]
 fn averaged_weights_are_the_mean_of_the_last_epochs_and_kept_only_when_they_validate_better() {
     let data = synthetic::dataset(&wifi_survey());
     let run = |epochs: usize, average_epochs: usize, selection: Selection| {
@@ -744,7 +791,7 @@ fn pairs_come_from_one_point_and_validation_shares_no_scan_or_photo_with_trainin
         pairs_per_point: Some(30),
         ..quick(false)
     };
-    let a = associate(&data, Path::new("s"), &settings, true).unwrap();
+    let a = associate(&data, Path::new("s"), &settings, true, 0).unwrap();
     // Per cell: 2 records × 10 groups of 10 scans (5 scans left over each), 2 × 5 photo groups.
     assert_eq!(a.scan_groups.len(), 3 * 20);
     assert_eq!(a.photo_groups.len(), 3 * 10);
@@ -819,7 +866,7 @@ fn pairs_come_from_one_point_and_validation_shares_no_scan_or_photo_with_trainin
     let pairs: HashSet<_> = a.train.iter().map(|s| (s.scans, s.photos)).collect();
     assert_eq!(pairs.len(), a.train.len());
     assert_eq!(
-        associate(&data, Path::new("s"), &settings, true)
+        associate(&data, Path::new("s"), &settings, true, 0)
             .unwrap()
             .train,
         a.train

@@ -48,7 +48,8 @@ fn test_months() -> Vec<u32> {
 /// APs, `WIVI_UJI_MAX_APS` and `WIVI_UJI_SIDE` the AP count and input side,
 /// `WIVI_UJI_STANDARDIZE=per-query` or `pooled` the standardization (default: survey statistics),
 /// `WIVI_UJI_M` the scans per query, `WIVI_UJI_SPREAD` the label spread,
-/// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS`, `WIVI_UJI_SEED` and `WIVI_UJI_WIFI_MEMBERS`.
+/// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS`, `WIVI_UJI_SEED`, `WIVI_UJI_WIFI_MEMBERS` and
+/// `WIVI_UJI_MEMBER_FOLDS` (`true`: each member holds out its own fold).
 fn settings() -> TrainSettings {
     let recipe = match std::env::var("WIVI_UJI_RECIPE").as_deref() {
         Ok("paper") => Recipe::Paper,
@@ -78,6 +79,9 @@ fn settings() -> TrainSettings {
     }
     if let Some(v) = env("WIVI_UJI_WIFI_MEMBERS") {
         s.wifi_members = v;
+    }
+    if let Some(v) = env("WIVI_UJI_MEMBER_FOLDS") {
+        s.member_folds = v;
     }
     s.features.standardize = match std::env::var("WIVI_UJI_STANDARDIZE").as_deref() {
         Ok("per-query") => Standardize::PerQuery,

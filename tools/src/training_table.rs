@@ -166,6 +166,7 @@ fn apply(spec: &TrainingSpec, base: TrainSettings) -> TrainSettings {
         label_spread_m: spec.label_spread_m,
         visual_members: spec.visual_members,
         wifi_members: spec.wifi_members,
+        member_folds: spec.member_folds,
         average_epochs: spec.average_epochs,
     }
     .apply(&mut s);

@@ -59,6 +59,8 @@ pub const MAX_VISUAL_MEMBERS: usize = 8;
 /// "Stop 20"); since the networks train side by side it costs the default `wivi run` about
 /// 7 s ("Stop 22"). On UJI three members helped too.
 pub const WIFI_MEMBERS: usize = 2;
+/// The robust recipe's [`TrainSettings::member_folds`].
+pub const MEMBER_FOLDS: bool = false;
 /// Most [`TrainSettings::wifi_members`]: each is a whole `f_w` training.
 pub const MAX_WIFI_MEMBERS: usize = 8;
 
@@ -161,6 +163,16 @@ pub struct TrainSettings {
     /// in models from before it existed: 1.
     #[serde(default = "one")]
     pub wifi_members: usize,
+    /// Whether each ensemble member holds out its own validation fold: member `i` the run of
+    /// WiFi groups that ends `i` runs before the last (in time) and the photo groups moved
+    /// `i` steps round the ring (`train::association::split_time`, `split_spread`). Member 0
+    /// keeps the one-member model's fold, so its network is the same byte for byte; the
+    /// members together train on more of the survey than any one does (as in cross-validation
+    /// ensembles: Krogh & Vedelsby, "Neural network ensembles, cross validation, and active
+    /// learning", NIPS 1994). `false`: every member holds out the same groups. Absent in
+    /// models from before it existed: `false`.
+    #[serde(default)]
+    pub member_folds: bool,
     /// Over how many of the last epochs each network's weights are averaged (stochastic
     /// weight averaging: Izmailov et al., "Averaging weights leads to wider optima and better
     /// generalization", UAI 2018): the weights after each of the last N epochs run (all of
@@ -209,6 +221,7 @@ impl TrainSettings {
                 label_spread_m: 0.0,
                 visual_members: 1,
                 wifi_members: 1,
+                member_folds: false,
                 average_epochs: 0,
                 ..TrainSettings::default()
             },
@@ -428,6 +441,7 @@ impl Default for TrainSettings {
             label_spread_m: LABEL_SPREAD_M,
             visual_members: VISUAL_MEMBERS,
             wifi_members: WIFI_MEMBERS,
+            member_folds: MEMBER_FOLDS,
             average_epochs: AVERAGE_EPOCHS,
             input_side: None,
             features: FeatureSettings::default(),

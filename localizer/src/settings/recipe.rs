@@ -343,6 +343,8 @@ pub struct RecipeOverrides {
     pub visual_members: Option<usize>,
     /// [`super::TrainSettings::wifi_members`].
     pub wifi_members: Option<usize>,
+    /// [`super::TrainSettings::member_folds`].
+    pub member_folds: Option<bool>,
     /// [`super::TrainSettings::average_epochs`].
     pub average_epochs: Option<usize>,
 }
@@ -364,6 +366,7 @@ impl RecipeOverrides {
         set(&mut s.label_spread_m, self.label_spread_m);
         set(&mut s.visual_members, self.visual_members);
         set(&mut s.wifi_members, self.wifi_members);
+        set(&mut s.member_folds, self.member_folds);
         set(&mut s.average_epochs, self.average_epochs);
         let (w, p) = (&mut s.wifi_augment, &mut s.photo_augment);
         set(&mut w.ap_vanish_max, self.ap_vanish_max);

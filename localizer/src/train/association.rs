@@ -70,14 +70,30 @@ pub fn held_out(n: usize, fraction: f64) -> usize {
 }
 
 /// Groups `first .. first + n` split into training and `held` held-out groups, the held-out
-/// ones spread evenly (the middle of each of `held` equal runs). For photo groups, which are
+/// ones spread evenly (the middle of each of `held` equal runs), moved on by `fold` groups
+/// (round the ring) for fold `fold`. For photo groups, which are
 /// in angle order: a held-out block of headings would leave every query facing into it
 /// (a robot driving along a corridor faces within a few degrees of the ring's start, on
 /// either side) that far from any training heading, in the model trained for use too.
-pub fn split_spread(first: usize, n: usize, held: usize) -> (Vec<usize>, Vec<usize>) {
+pub fn split_spread(first: usize, n: usize, held: usize, fold: usize) -> (Vec<usize>, Vec<usize>) {
     let val: Vec<usize> = (0..held)
-        .map(|k| first + (2 * k + 1) * n / (2 * held))
+        .map(|k| first + ((2 * k + 1) * n / (2 * held) + fold) % n)
         .collect();
+    let train = (first..first + n).filter(|g| !val.contains(g)).collect();
+    (train, val)
+}
+
+/// Groups `first .. first + n` (in time order) split into training and `held` held-out
+/// groups, a run of consecutive ones: for fold 0 the last `held`, for fold `f` the run that
+/// ends `f` runs earlier (round from the first back to the last). Fold 0 holds out what is
+/// most like later days; ensemble members on other folds see it
+/// ([`crate::settings::TrainSettings::member_folds`]).
+pub fn split_time(first: usize, n: usize, held: usize, fold: usize) -> (Vec<usize>, Vec<usize>) {
+    if held == 0 {
+        return ((first..first + n).collect(), Vec::new());
+    }
+    let start = (n - held + n - (fold * held) % n) % n;
+    let val: Vec<usize> = (0..held).map(|j| first + (start + j) % n).collect();
     let train = (first..first + n).filter(|g| !val.contains(g)).collect();
     (train, val)
 }
@@ -95,12 +111,14 @@ fn draw(total: usize, count: Option<usize>, rng: &mut ChaCha8Rng) -> Vec<usize> 
 }
 
 /// The groups and samples of survey `data` (from `dir`, for messages) for a model reading
-/// photos when `visual`; refuses a cell without one full group of M scans (or of S photos).
+/// photos when `visual`, with validation fold `fold` held out ([`split_time`],
+/// [`split_spread`]); refuses a cell without one full group of M scans (or of S photos).
 pub fn associate(
     data: &Dataset,
     dir: &Path,
     settings: &TrainSettings,
     visual: bool,
+    fold: usize,
 ) -> Result<Association, DatasetError> {
     let m = settings.scans_per_query;
     let s = settings.photos_per_query;
@@ -172,12 +190,10 @@ pub fn associate(
         if visual && (v_w == 0 || v_p == 0) {
             (v_w, v_p) = (0, 0);
         }
-        // WiFi groups: the last ones in time. Photo groups: spread around the ring.
-        let (train_w, val_w): (Vec<usize>, Vec<usize>) = (
-            (first_w..first_w + n_w - v_w).collect(),
-            (first_w + n_w - v_w..first_w + n_w).collect(),
-        );
-        let (train_p, val_p) = split_spread(first_p, n_p, v_p);
+        // WiFi groups: a run in time, the last one for fold 0. Photo groups: spread around
+        // the ring.
+        let (train_w, val_w) = split_time(first_w, n_w, v_w, fold);
+        let (train_p, val_p) = split_spread(first_p, n_p, v_p, fold);
         let per = settings.pairs_per_point;
         let val_per = per.map(|p| ((p as f64 * vf / (1.0 - vf).max(1e-9)).ceil()) as usize);
         // Training pairs over the training WiFi × photo groups, validation pairs over the
@@ -204,4 +220,43 @@ pub fn associate(
         }
     }
     Ok(a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_folds_are_runs_back_from_the_last_that_together_cover_every_group() {
+        // Fold 0 holds out the last two groups, fold 1 the two before, and so on.
+        assert_eq!(split_time(100, 10, 2, 0).1, [108, 109]);
+        assert_eq!(split_time(100, 10, 2, 1).1, [106, 107]);
+        assert_eq!(split_time(100, 10, 2, 4).1, [100, 101]);
+        // Past the fifth fold they come round again.
+        assert_eq!(split_time(100, 10, 2, 5), split_time(100, 10, 2, 0));
+        let mut seen = Vec::new();
+        for fold in 0..5 {
+            let (train, val) = split_time(100, 10, 2, fold);
+            assert_eq!(train.len() + val.len(), 10);
+            assert!(train.iter().all(|g| !val.contains(g)), "fold {fold}");
+            seen.extend(val);
+        }
+        seen.sort_unstable();
+        assert_eq!(seen, (100..110).collect::<Vec<_>>());
+        // A run that does not divide the groups wraps from the first back to the last.
+        assert_eq!(split_time(0, 10, 3, 3).1, [8, 9, 0]);
+        assert_eq!(split_time(0, 4, 0, 1), ((0..4).collect(), Vec::new()));
+    }
+
+    #[test]
+    fn photo_folds_move_the_spread_held_out_groups_round_the_ring() {
+        let (train0, val0) = split_spread(10, 25, 5, 0);
+        assert_eq!(val0, [12, 17, 22, 27, 32]);
+        assert_eq!(train0.len(), 20);
+        let (train1, val1) = split_spread(10, 25, 5, 1);
+        assert_eq!(val1, [13, 18, 23, 28, 33]);
+        assert!(train1.iter().all(|g| !val1.contains(g)));
+        // Round the end of the ring back to its start.
+        assert_eq!(split_spread(10, 25, 5, 3).1, [15, 20, 25, 30, 10]);
+    }
 }

@@ -73,13 +73,20 @@ pub struct TrainData<'a> {
     pub data: &'a Dataset,
     /// Each record's RSSI in the model's K columns, row-major.
     pub aligned: Vec<Vec<i16>>,
-    /// Groups and samples.
-    pub assoc: &'a Association,
+    /// Groups and samples, one association per validation fold: ensemble member `i` trains
+    /// on fold `i` when there are several, else every network on the one (the groups are
+    /// the same in every fold; the samples differ).
+    pub folds: &'a [Association],
     /// The model being trained.
     pub config: &'a ModelConfig,
 }
 
 impl TrainData<'_> {
+    /// The groups and samples ensemble member `member` trains on.
+    pub fn fold(&self, member: usize) -> &Association {
+        &self.folds[member % self.folds.len()]
+    }
+
     /// The inputs and labels of `samples` for `net`, as one batch, sample `i` perturbed by
     /// the generator of `keys[i]` (no perturbation when `keys` is empty); the samples are
     /// shared out among `inputs` (one builder per thread; each sample is made alone, so the
@@ -136,7 +143,7 @@ impl TrainData<'_> {
         let mut rssi_buf = Vec::new();
         let mut scratch = Vec::new();
         for (i, (s, out)) in samples.iter().zip(out.chunks_exact_mut(n)).enumerate() {
-            let g = self.assoc.scan_groups[s.scans];
+            let g = self.folds[0].scan_groups[s.scans];
             let mut rssi = &self.aligned[g.record][g.start * k..(g.start + m) * k];
             let mut rng = augment.then(|| SampleRng::new(keys[i]));
             if let Some(rng) = rng.as_mut().filter(|_| net.uses_wifi()) {
@@ -147,7 +154,7 @@ impl TrainData<'_> {
                 rssi = &rssi_buf;
             }
             let photos = s.photos.map(|p| {
-                let pg = &self.assoc.photo_groups[p];
+                let pg = &self.folds[0].photo_groups[p];
                 let ph = self.data.records[pg.record]
                     .photos
                     .as_ref()
@@ -414,8 +421,8 @@ pub fn fit(
     };
     let mut opt = AdamW::new(named.iter().map(|(_, v)| v.clone()).collect(), params)?;
     let mut input = vec![InputBuilder::for_model(c); threads];
-    let train = &td.assoc.train;
-    let val = &td.assoc.val;
+    let train = &td.fold(member).train;
+    let val = &td.fold(member).val;
     let mut order: Vec<usize> = (0..train.len()).collect();
     let mut result = TrainResult {
         train_samples: train.len(),

@@ -103,7 +103,15 @@ fn run(
     let plan = plan(data, dir, settings)?;
     let mut config = plan.config;
     let visual = config.has_photos();
-    let assoc = associate(data, dir, settings, visual)?;
+    // One validation fold per ensemble member when members hold out their own share.
+    let n_folds = if settings.member_folds {
+        settings.wifi_members.max(settings.visual_members).max(1)
+    } else {
+        1
+    };
+    let folds = (0..n_folds)
+        .map(|f| associate(data, dir, settings, visual, f))
+        .collect::<Result<Vec<_>, _>>()?;
     let map: Vec<Option<usize>> = plan.columns.iter().map(|&j| Some(j)).collect();
     let nh = data.manifest.not_heard;
     let td = TrainData {
@@ -113,7 +121,7 @@ fn run(
             .iter()
             .map(|r| realign(&r.rssi, &map, nh).values)
             .collect(),
-        assoc: &assoc,
+        folds: &folds,
         config: &config,
     };
     let partial = out.map(|o| o.join(".partial"));
@@ -352,8 +360,8 @@ fn train_one(
     send(Progress::Start {
         net: kind,
         member,
-        train_samples: td.assoc.train.len(),
-        val_samples: td.assoc.val.len(),
+        train_samples: td.fold(member).train.len(),
+        val_samples: td.fold(member).val.len(),
     });
     let mut report = |e: &EpochReport| send(Progress::Epoch(e.clone()));
     fit(kind, member, td, settings, &mut report).map_err(|e| crate::model::net_failure(place, e))

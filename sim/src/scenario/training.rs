@@ -80,6 +80,8 @@ pub struct TrainingSpec {
     pub visual_members: Option<usize>,
     /// How many `f_w` networks are trained and averaged (an ensemble), 1–8.
     pub wifi_members: Option<usize>,
+    /// Whether each ensemble member holds out its own validation fold.
+    pub member_folds: Option<bool>,
     /// Over how many of the last epochs each network's weights are averaged (0: none).
     pub average_epochs: Option<usize>,
     /// Most APs the model keeps.

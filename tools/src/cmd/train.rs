@@ -171,9 +171,15 @@ pub struct TrainArgs {
     #[arg(long)]
     pub visual_members: Option<usize>,
     /// f_w networks trained, each from its own initialization, shuffles and perturbations,
-    /// p_w the mean of theirs (an ensemble), 1–8 [default: robust 1, paper 1].
+    /// p_w the mean of theirs (an ensemble), 1–8 [default: robust 2, paper 1].
     #[arg(long)]
     pub wifi_members: Option<usize>,
+    /// Whether each ensemble member holds out its own validation fold (member i the i-th
+    /// run of WiFi groups back from the last, the photo groups moved i steps round the ring),
+    /// so that the members together train on more of the survey [default: robust false,
+    /// paper false].
+    #[arg(long)]
+    pub member_folds: Option<bool>,
     /// Over how many of the last epochs each network's weights are averaged, the mean kept
     /// when it validates better than the best epoch (stochastic weight averaging; 0: none)
     /// [default: robust 4, paper 0].
@@ -297,6 +303,7 @@ impl TrainArgs {
             label_spread_m: self.label_spread_m,
             visual_members: self.visual_members,
             wifi_members: self.wifi_members,
+            member_folds: self.member_folds,
             average_epochs: self.average_epochs,
         }
         .apply(&mut s);

@@ -251,7 +251,8 @@ fn ordinal(n: usize) -> String {
 
 /// What the training row says of the networks' ensembles: nothing for single networks, else
 /// "; p_w the mean of N f_w networks and p_v the mean of M f_v networks, each …", either
-/// part alone where only one network has members (a WiFi-only model has no `f_v`).
+/// part alone where only one network has members (a WiFi-only model has no `f_v`), and
+/// whether the members hold out their own folds.
 fn ensembles(st: &TrainSettings, has_photos: bool) -> String {
     let mut means = Vec::new();
     if st.wifi_members > 1 {
@@ -266,8 +267,13 @@ fn ensembles(st: &TrainSettings, has_photos: bool) -> String {
     if means.is_empty() {
         return String::new();
     }
+    let folds = if st.member_folds {
+        " and, past the first, its own held-out fold"
+    } else {
+        ""
+    };
     format!(
-        "; {}, each from its own initialization, shuffles and perturbations (a deep \
+        "; {}, each from its own initialization, shuffles and perturbations{folds} (a deep \
          ensemble, Lakshminarayanan et al., NeurIPS 2017)",
         means.join(" and ")
     )
@@ -595,5 +601,12 @@ mod tests {
             "{both}"
         );
         assert!(!ensembles(&st, false).contains("f_v"));
+        assert!(!both.contains("fold"), "{both}");
+        st.member_folds = true;
+        let folds = ensembles(&st, true);
+        assert!(
+            folds.contains("perturbations and, past the first, its own held-out fold (a deep"),
+            "{folds}"
+        );
     }
 }
