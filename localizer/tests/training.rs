@@ -187,6 +187,40 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
     assert_eq!((p.val_samples, p.best_epoch, p.calibration), (0, 12, None));
 }
 
+#[test]
+fn moved_aps_take_their_readings_only_from_cells_within_ap_move_m() {
+    let data = synthetic::dataset(&line_survey());
+    let still = TrainSettings {
+        wifi_members: 1,
+        epochs: 3,
+        ..line_settings(Recipe::Robust, 0.0)
+    };
+    let with_moves = |ap_move_m| {
+        let mut s = still.clone();
+        s.wifi_augment.ap_move_max = 0.3;
+        s.wifi_augment.ap_move_m = ap_move_m;
+        s
+    };
+    let s = Path::new("s");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = |name: &str| tmp.path().join(name);
+    train_into(&data, s, &dir("still"), &still, &mut silent).unwrap();
+    // The cells are 2 m apart: within 1 m no other cell gives readings, so nothing moves
+    // and the weights are those of training without moves (nothing else drawn changed);
+    // within 4 m the two neighbours on either side do.
+    train_into(&data, s, &dir("none"), &with_moves(1.0), &mut silent).unwrap();
+    train_into(&data, s, &dir("moved"), &with_moves(4.0), &mut silent).unwrap();
+    assert_same_files(&dir("still"), &dir("none"), &["f_w.safetensors"]);
+    let weights = |d: &str| fs::read(dir(d).join("f_w.safetensors")).unwrap();
+    assert_ne!(weights("still"), weights("moved"));
+    let kept = Model::load(&dir("moved"))
+        .unwrap()
+        .config
+        .training
+        .wifi_augment;
+    assert_eq!((kept.ap_move_max, kept.ap_move_m), (0.3, 4.0));
+}
+
 /// The test queries of the floor of `survey`: 4 per cell of 10 scans, their own seed.
 fn queries_of(survey: Synth) -> Dataset {
     synthetic::dataset(&Synth {

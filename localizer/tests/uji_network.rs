@@ -44,8 +44,9 @@ fn test_months() -> Vec<u32> {
 }
 
 /// The training settings of this evaluation: the default (robust) recipe; for experiments
-/// `WIVI_UJI_RECIPE=paper` the paper's, `WIVI_UJI_AP_VANISH` the largest share of vanished
-/// APs, `WIVI_UJI_MAX_APS` and `WIVI_UJI_SIDE` the AP count and input side,
+/// `WIVI_UJI_RECIPE=paper` the paper's, `WIVI_UJI_AP_VANISH` and `WIVI_UJI_AP_MOVE` the
+/// largest shares of vanished and moved APs, `WIVI_UJI_MAX_APS` and `WIVI_UJI_SIDE` the AP
+/// count and input side,
 /// `WIVI_UJI_STANDARDIZE=per-query` or `pooled` the standardization (default: survey statistics),
 /// `WIVI_UJI_M` the scans per query, `WIVI_UJI_SPREAD` the label spread,
 /// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS`, `WIVI_UJI_SEED`, `WIVI_UJI_WIFI_MEMBERS` and
@@ -64,6 +65,9 @@ fn settings() -> TrainSettings {
     };
     if let Some(v) = env("WIVI_UJI_AP_VANISH") {
         s.wifi_augment.ap_vanish_max = v;
+    }
+    if let Some(v) = env("WIVI_UJI_AP_MOVE") {
+        s.wifi_augment.ap_move_max = v;
     }
     if let Some(v) = env("WIVI_UJI_SPREAD") {
         s.label_spread_m = v;

@@ -55,7 +55,8 @@ enum Command {
     /// vector on the floor plan, with the truth and every method's estimate (PNG).
     Explain(wivi::cmd::explain::ExplainArgs),
     /// Train the localizer's networks (f_w, f_v, f_wv) on a survey dataset.
-    Train(wivi::cmd::train::TrainArgs),
+    // Boxed: its many recipe flags make it several times larger than any other command.
+    Train(Box<wivi::cmd::train::TrainArgs>),
     /// The paper's experiment end to end: survey, training, test days, every method, report.
     Run(wivi::cmd::run::RunArgs),
     /// Robustness sweep: the methods after a share of the APs reconfigured, or one kind of
@@ -110,7 +111,7 @@ fn main() -> ExitCode {
         Command::Import(c) => wivi::cmd::import::run(c),
         Command::Test(a) => wivi::cmd::test::run(a),
         Command::Explain(a) => wivi::cmd::explain::run(a),
-        Command::Train(a) => wivi::cmd::train::run(a),
+        Command::Train(a) => wivi::cmd::train::run(*a),
         Command::Run(a) => wivi::cmd::run::run(a),
         Command::Sweep(a) => wivi::cmd::sweep::run(a),
     };

@@ -153,6 +153,8 @@ fn apply(spec: &TrainingSpec, base: TrainSettings) -> TrainSettings {
         ap_offset_db: spec.ap_offset_db,
         scan_noise_db: spec.scan_noise_db,
         missed_reading: spec.missed_reading,
+        ap_move_max: spec.ap_move_max,
+        ap_move_m: spec.ap_move_m,
         exposure_stops: spec.exposure_stops,
         white_balance_stops: spec.white_balance_stops,
         contrast: spec.contrast,
@@ -255,6 +257,8 @@ mod tests {
         assert_eq!(field("lr_schedule = \"step\""), "lr_schedule");
         assert_eq!(field("ap_vanish_max = -0.1"), "ap_vanish_max");
         assert_eq!(field("missed_reading = 1.0"), "missed_reading");
+        assert_eq!(field("ap_move_max = -0.1"), "ap_move_max");
+        assert_eq!(field("ap_move_m = 2000"), "ap_move_m");
         assert_eq!(field("ap_offset_db = nan"), "ap_offset_db");
         assert_eq!(field("photo_noise = -1.0"), "photo_noise");
         assert_eq!(field("shift_px = 20"), "shift_px");

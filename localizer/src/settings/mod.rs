@@ -64,6 +64,10 @@ pub const MEMBER_FOLDS: bool = false;
 /// Most [`TrainSettings::wifi_members`]: each is a whole `f_w` training.
 pub const MAX_WIFI_MEMBERS: usize = 8;
 
+/// Largest [`recipe::WifiAugment::ap_move_m`], in metres: a floor's span (the dataset format
+/// bounds coordinates far beyond any building; a move across a whole campus is no longer a
+/// move within the building's WLAN).
+pub const MAX_AP_MOVE_M: f64 = 1000.0;
 /// Largest [`TrainSettings::label_spread_m`], in metres: beyond a building's corridor width
 /// the targets no longer say where the sample was.
 pub const MAX_LABEL_SPREAD_M: f64 = 10.0;
@@ -343,6 +347,8 @@ impl TrainSettings {
         for (name, v, range) in [
             ("ap_vanish_max", w.ap_vanish_max, Share),
             ("missed_reading", w.missed_reading, Share),
+            ("ap_move_max", w.ap_move_max, Share),
+            ("ap_move_m", w.ap_move_m, UpTo(MAX_AP_MOVE_M, " m")),
             (
                 "ap_offset_db",
                 w.ap_offset_db,

@@ -144,6 +144,20 @@ pub struct WifiAugment {
     pub scan_noise_db: f64,
     /// Probability that a heard reading is missed (not heard) in one scan.
     pub missed_reading: f64,
+    /// Largest share of the model's APs that are moved in a sample: each sample draws a
+    /// share uniformly in [0, this], each AP goes with that probability, and its readings
+    /// become those it gave in a training scan of another surveyed cell up to
+    /// [`WifiAugment::ap_move_m`] away (same floor or area). An AP moved by d reads at x
+    /// about what it read at x − d: path loss depends on the distance between the two
+    /// (ITU-R P.1238's log-distance model), so a move looks like the AP's readings taken
+    /// somewhere else, while the other APs still say where the sample is. Absent in models
+    /// from before it existed: 0.
+    #[serde(default)]
+    pub ap_move_max: f64,
+    /// Farthest a moved AP's readings are taken from, in metres (see
+    /// [`WifiAugment::ap_move_max`]). Absent in models from before it existed: 0.
+    #[serde(default)]
+    pub ap_move_m: f64,
 }
 
 impl WifiAugment {
@@ -153,6 +167,8 @@ impl WifiAugment {
         ap_offset_db: 0.0,
         scan_noise_db: 0.0,
         missed_reading: 0.0,
+        ap_move_max: 0.0,
+        ap_move_m: 0.0,
     };
 
     /// Whether anything is perturbed.
@@ -160,6 +176,14 @@ impl WifiAugment {
         *self != WifiAugment::NONE
     }
 }
+
+/// The robust recipe's [`WifiAugment::ap_move_max`].
+pub const AP_MOVE_MAX: f64 = 0.0;
+/// The robust recipe's [`WifiAugment::ap_move_m`]: 10 m, about the spacing of the APs of an
+/// enterprise WLAN designed for capacity (an AP every 10–15 m along a corridor; the default
+/// building's 20 APs over 60 m × 30 m), so that a moved AP serves about where a
+/// neighbour did.
+pub const AP_MOVE_M: f64 = 10.0;
 
 impl Default for WifiAugment {
     /// The robust recipe's perturbations:
@@ -179,6 +203,8 @@ impl Default for WifiAugment {
             ap_offset_db: 3.0,
             scan_noise_db: 2.0,
             missed_reading: 0.05,
+            ap_move_max: AP_MOVE_MAX,
+            ap_move_m: AP_MOVE_M,
         }
     }
 }
@@ -317,6 +343,10 @@ pub struct RecipeOverrides {
     pub scan_noise_db: Option<f64>,
     /// [`WifiAugment::missed_reading`].
     pub missed_reading: Option<f64>,
+    /// [`WifiAugment::ap_move_max`].
+    pub ap_move_max: Option<f64>,
+    /// [`WifiAugment::ap_move_m`].
+    pub ap_move_m: Option<f64>,
     /// [`PhotoAugment::exposure_stops`].
     pub exposure_stops: Option<f64>,
     /// [`PhotoAugment::white_balance_stops`].
@@ -373,6 +403,8 @@ impl RecipeOverrides {
         set(&mut w.ap_offset_db, self.ap_offset_db);
         set(&mut w.scan_noise_db, self.scan_noise_db);
         set(&mut w.missed_reading, self.missed_reading);
+        set(&mut w.ap_move_max, self.ap_move_max);
+        set(&mut w.ap_move_m, self.ap_move_m);
         set(&mut p.exposure_stops, self.exposure_stops);
         set(&mut p.white_balance_stops, self.white_balance_stops);
         set(&mut p.contrast, self.contrast);

@@ -114,6 +114,37 @@ pub fn perturb_wifi(
     }
 }
 
+/// Moves a drawn share of the APs of one sample (`rssi`, M × K, row-major) as
+/// [`WifiAugment::ap_move_max`] describes: each moved AP's M readings become its readings in
+/// a scan group drawn from `from` (the training scan groups of the cells nearby; their rows
+/// in the model's K columns are `aligned[record]`). Draws nothing without moves, so that the
+/// other perturbations are the same as before moves existed.
+pub fn move_aps(
+    rssi: &mut [i16],
+    k: usize,
+    from: &[super::association::ScanGroup],
+    aligned: &[Vec<i16>],
+    a: &WifiAugment,
+    rng: &mut SampleRng,
+) {
+    if a.ap_move_max <= 0.0 || from.is_empty() || k == 0 {
+        return;
+    }
+    let m = rssi.len() / k;
+    let share = a.ap_move_max * rng.uniform();
+    for j in 0..k {
+        if rng.uniform() >= share {
+            continue;
+        }
+        let pick = ((rng.uniform() * from.len() as f64) as usize).min(from.len() - 1);
+        let g = from[pick];
+        let src = &aligned[g.record];
+        for i in 0..m {
+            rssi[i * k + j] = src[(g.start + i) * k + j];
+        }
+    }
+}
+
 pub use crate::settings::recipe::VIEW_DEPTH_M;
 
 /// Horizontal field of view the viewpoint perturbation assumes, in degrees: the RGB camera
@@ -353,6 +384,69 @@ mod tests {
         assert_eq!(run(sample_key(1, 0, 3, 7)), run(sample_key(1, 0, 3, 7)));
         assert_ne!(run(sample_key(1, 0, 3, 7)), run(sample_key(1, 0, 3, 8)));
         assert_ne!(run(sample_key(1, 0, 3, 7)), run(sample_key(1, 0, 4, 7)));
+    }
+
+    #[test]
+    fn a_moved_ap_takes_its_whole_column_from_one_donor_scan_group_and_no_move_draws_nothing() {
+        use crate::train::association::ScanGroup;
+        let (k, m) = (40, 3);
+        // The sample: AP j reads -40 - j. Two donor records of 6 scans: record r, scan i, AP
+        // j reads -(100 * (r + 1) + 10 * i + j) / 10, distinct per record, scan and AP.
+        let sample: Vec<i16> = (0..m * k).map(|i| -40 - (i % k) as i16).collect();
+        let donor = |r: usize| -> Vec<i16> {
+            (0..6 * k)
+                .map(|i| -((100 * (r + 1) + 10 * (i / k) + i % k) as i16) / 10)
+                .collect()
+        };
+        let aligned = vec![donor(0), donor(1)];
+        let from = [
+            ScanGroup {
+                record: 0,
+                start: 2,
+            },
+            ScanGroup {
+                record: 1,
+                start: 3,
+            },
+        ];
+        let a = WifiAugment {
+            ap_move_max: 0.9,
+            ap_move_m: 10.0,
+            ..WifiAugment::NONE
+        };
+        let mut moved = 0;
+        for key in 0..20 {
+            let mut v = sample.clone();
+            move_aps(&mut v, k, &from, &aligned, &a, &mut SampleRng::new(key));
+            for j in 0..k {
+                let column: Vec<i16> = (0..m).map(|i| v[i * k + j]).collect();
+                if column == (0..m).map(|i| sample[i * k + j]).collect::<Vec<_>>() {
+                    continue;
+                }
+                // A moved AP reads, scan by scan, what it read in one donor group.
+                let from_group = from.iter().any(|g| {
+                    column
+                        == (0..m)
+                            .map(|i| aligned[g.record][(g.start + i) * k + j])
+                            .collect::<Vec<_>>()
+                });
+                assert!(from_group, "key {key}, AP {j}: {column:?}");
+                moved += 1;
+            }
+        }
+        // On average 0.45 of the 40 APs in each of 20 samples: about 360.
+        assert!((250..=470).contains(&moved), "{moved} moves");
+        // Without moves (or donors) nothing changes and the generator is not drawn from.
+        let (mut r1, mut r2) = (SampleRng::new(5), SampleRng::new(5));
+        let mut v = sample.clone();
+        let still = WifiAugment {
+            ap_move_max: 0.0,
+            ..WifiAugment::default()
+        };
+        move_aps(&mut v, k, &from, &aligned, &still, &mut r1);
+        move_aps(&mut v, k, &[], &aligned, &a, &mut r1);
+        assert_eq!(v, sample);
+        assert_eq!(r1.next_u64(), r2.next_u64());
     }
 
     #[test]

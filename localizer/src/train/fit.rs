@@ -3,8 +3,8 @@
 //! kept epoch by the selection rule (or the mean of the last epochs' weights where it
 //! validates better), then temperature scaling on the held-out samples.
 
-use super::association::{Association, Sample};
-use super::augment::{perturb_photos, perturb_wifi, sample_key, SampleRng};
+use super::association::{Association, Sample, ScanGroup};
+use super::augment::{move_aps, perturb_photos, perturb_wifi, sample_key, SampleRng};
 use super::calibrate::{calibrate, near_cells, NEAR_M};
 use super::{LrSchedule, Selection, TrainSettings};
 use crate::dataset::Dataset;
@@ -97,13 +97,14 @@ impl TrainData<'_> {
         net: NetKind,
         samples: &[Sample],
         keys: &[u64],
+        donors: &[Vec<ScanGroup>],
     ) -> candle_core::Result<(Tensor, Tensor)> {
         let n = inputs[0].sample_len(net);
         let side = inputs[0].side();
         let mut buf = vec![0f32; samples.len() * n];
         let per = samples.len().div_ceil(inputs.len()).max(1);
         if inputs.len() == 1 || samples.len() < 2 * inputs.len() {
-            self.fill(&mut inputs[0], net, samples, keys, &mut buf);
+            self.fill(&mut inputs[0], net, samples, keys, donors, &mut buf);
         } else {
             std::thread::scope(|scope| {
                 for (i, ((part, out), input)) in samples
@@ -113,7 +114,7 @@ impl TrainData<'_> {
                     .enumerate()
                 {
                     let keys = keys.get(i * per..(i * per + part.len())).unwrap_or(&[]);
-                    scope.spawn(move || self.fill(input, net, part, keys, out));
+                    scope.spawn(move || self.fill(input, net, part, keys, donors, out));
                 }
             });
         }
@@ -125,13 +126,15 @@ impl TrainData<'_> {
     }
 
     /// Writes the inputs of `samples` for `net` into `out`, one after the other, each
-    /// perturbed by its key's generator when `keys` has one per sample.
+    /// perturbed by its key's generator when `keys` has one per sample, a moved AP's readings
+    /// taken from `donors` of the sample's cell ([`move_donors`]; empty: no AP moves).
     fn fill(
         &self,
         input: &mut InputBuilder,
         net: NetKind,
         samples: &[Sample],
         keys: &[u64],
+        donors: &[Vec<ScanGroup>],
         out: &mut [f32],
     ) {
         let (k, m) = (self.config.k, self.config.scans_per_query);
@@ -149,6 +152,9 @@ impl TrainData<'_> {
             if let Some(rng) = rng.as_mut().filter(|_| net.uses_wifi()) {
                 rssi_buf.clear();
                 rssi_buf.extend_from_slice(rssi);
+                if let Some(from) = donors.get(s.cell) {
+                    move_aps(&mut rssi_buf, k, from, &self.aligned, &t.wifi_augment, rng);
+                }
                 let floor = t.features.floor_dbm;
                 perturb_wifi(&mut rssi_buf, k, nh, floor, &t.wifi_augment, rng);
                 rssi = &rssi_buf;
@@ -187,6 +193,7 @@ impl TrainData<'_> {
         inputs: &mut [InputBuilder],
         net: NetKind,
         plan: &[Batch],
+        donors: &[Vec<ScanGroup>],
         mut each: impl FnMut(&Batch, Tensor, Tensor) -> candle_core::Result<()>,
     ) -> candle_core::Result<f64> {
         std::thread::scope(|scope| {
@@ -194,7 +201,7 @@ impl TrainData<'_> {
             scope.spawn(move || {
                 for b in plan {
                     if tx
-                        .send(self.batch(inputs, net, &b.samples, &b.keys))
+                        .send(self.batch(inputs, net, &b.samples, &b.keys, donors))
                         .is_err()
                     {
                         break;
@@ -213,6 +220,43 @@ impl TrainData<'_> {
             }
             Ok(waited)
         })
+    }
+
+    /// For each cell, the training scan groups of `fold` (deduplicated, in index order) of
+    /// the other cells of its floor or area within [`WifiAugment::ap_move_m`]: where a
+    /// moved AP's readings are taken from. Empty when `net` moves no AP.
+    ///
+    /// [`WifiAugment::ap_move_m`]: crate::settings::recipe::WifiAugment::ap_move_m
+    fn move_donors(&self, net: NetKind, fold: &Association) -> Vec<Vec<ScanGroup>> {
+        let a = &self.config.training.wifi_augment;
+        if !(net.uses_wifi() && a.ap_move_max > 0.0) {
+            return Vec::new();
+        }
+        let cells = &self.config.cells;
+        let mut own: Vec<Vec<usize>> = vec![Vec::new(); cells.len()];
+        for s in &fold.train {
+            own[s.cell].push(s.scans);
+        }
+        for groups in &mut own {
+            groups.sort_unstable();
+            groups.dedup();
+        }
+        cells
+            .iter()
+            .enumerate()
+            .map(|(c, here)| {
+                cells
+                    .iter()
+                    .enumerate()
+                    .filter(|&(d, there)| {
+                        d != c
+                            && here.area == there.area
+                            && (here.x_m - there.x_m).hypot(here.y_m - there.y_m) <= a.ap_move_m
+                    })
+                    .flat_map(|(d, _)| own[d].iter().map(|&g| fold.scan_groups[g]))
+                    .collect()
+            })
+            .collect()
     }
 
     /// Whether training samples are perturbed at all.
@@ -295,17 +339,19 @@ struct Validation {
     error_m: f64,
 }
 
-/// Validation figures of `net` over `samples` (perturbed by `keys`, if any; `None` when there
-/// are no samples) and, with `keep_logits`, every sample's logits in order (else none).
+/// Validation figures of `net` over the samples of `held` (perturbed by its keys, if any,
+/// moved APs taken from `donors`; `None` when there are no samples) and, with `keep_logits`,
+/// every sample's logits in order (else none).
 fn evaluate(
     td: &TrainData,
     input: &mut [InputBuilder],
     kind: NetKind,
     net: &impl Module,
-    samples: &[Sample],
-    keys: &[u64],
+    held: &Batch,
+    donors: &[Vec<ScanGroup>],
     keep_logits: bool,
 ) -> candle_core::Result<(Option<Validation>, Vec<f32>)> {
+    let (samples, keys) = (&held.samples, &held.keys);
     let mut logits = Vec::new();
     if samples.is_empty() {
         return Ok((None, logits));
@@ -323,7 +369,7 @@ fn evaluate(
                 .to_vec(),
         })
         .collect();
-    td.made_ahead(input, kind, &plan, |batch, x, y| {
+    td.made_ahead(input, kind, &plan, donors, |batch, x, y| {
         let out = net.forward(&x)?.detach();
         let (l, r) = score(&out, &y)?;
         loss += l;
@@ -434,6 +480,7 @@ pub fn fit(
     let mut stale = 0;
     let batch_size = settings.batch_size.max(1);
     let augment = td.augments(kind);
+    let donors = td.move_donors(kind, td.fold(member));
     // The held-out samples are perturbed as training ones are, but with draws fixed for the
     // whole run: selection and calibration see the conditions the network is trained for,
     // and every epoch is judged on the same inputs.
@@ -444,10 +491,14 @@ pub fn fit(
     } else {
         Vec::new()
     };
+    let held = Batch {
+        samples: val.clone(),
+        keys: val_keys,
+    };
     // The held-out samples' figures of the weights now in `net`, and their logits for
     // calibration.
     let held_out = |input: &mut [InputBuilder], net: &crate::nets::LeNet| {
-        evaluate(td, input, kind, net, val, &val_keys, settings.calibrate)
+        evaluate(td, input, kind, net, &held, &donors, settings.calibrate)
     };
     let targets = soft_targets(&c.cells, settings.label_spread_m)?;
     let warmup_steps = settings.warmup_epochs * train.len().div_ceil(batch_size);
@@ -477,7 +528,7 @@ pub fn fit(
                 },
             })
             .collect();
-        input_s += td.made_ahead(&mut input, kind, &plan, |batch, x, y| {
+        input_s += td.made_ahead(&mut input, kind, &plan, &donors, |batch, x, y| {
             if warmup_steps > 0 || settings.lr_schedule != LrSchedule::Constant {
                 lr = settings.learning_rate
                     * settings.lr_schedule.share(step, warmup_steps, total_steps);

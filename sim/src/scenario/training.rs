@@ -54,6 +54,10 @@ pub struct TrainingSpec {
     pub scan_noise_db: Option<f64>,
     /// Probability that a training reading is missed, in [0, 1).
     pub missed_reading: Option<f64>,
+    /// Largest share of APs moved in a training sample, in [0, 1).
+    pub ap_move_max: Option<f64>,
+    /// Farthest a moved AP's readings are taken from, metres.
+    pub ap_move_m: Option<f64>,
     /// Standard deviation of a training photo's exposure change, in stops.
     pub exposure_stops: Option<f64>,
     /// Standard deviation of a training photo's per-channel gain, in stops.

@@ -128,6 +128,13 @@ pub struct TrainArgs {
     /// Probability a training reading is missed [default: robust 0.05, paper 0].
     #[arg(long)]
     pub missed_reading: Option<f64>,
+    /// Largest share of APs moved in a training sample: a moved AP's readings are its
+    /// readings at another surveyed cell up to --ap-move-m away [default: robust 0, paper 0].
+    #[arg(long)]
+    pub ap_move_max: Option<f64>,
+    /// Farthest a moved AP's readings are taken from, metres [default: robust 10, paper 0].
+    #[arg(long)]
+    pub ap_move_m: Option<f64>,
     /// σ of a training photo's exposure change, in stops [default: robust 0.3, paper 0].
     #[arg(long)]
     pub exposure_stops: Option<f64>,
@@ -290,6 +297,8 @@ impl TrainArgs {
             ap_offset_db: self.ap_offset_db,
             scan_noise_db: self.scan_noise_db,
             missed_reading: self.missed_reading,
+            ap_move_max: self.ap_move_max,
+            ap_move_m: self.ap_move_m,
             exposure_stops: self.exposure_stops,
             white_balance_stops: self.white_balance_stops,
             contrast: self.contrast,
