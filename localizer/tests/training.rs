@@ -132,8 +132,14 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
     let survey = line_survey();
     let data = synthetic::dataset(&survey);
     // The recipes' augmentation and selection alone: soft targets trade the exact cell of
-    // this 12-epoch line of cells 2 m apart for near misses (hit rate 0.75).
-    let settings = |recipe| line_settings(recipe, 0.0);
+    // this 12-epoch line of cells 2 m apart for near misses (hit rate 0.75). No moved APs:
+    // the synthetic levels are drawn afresh for every cell, so an AP's levels at a cell
+    // nearby say nothing of where it moved (a building's do; BENCHMARKS.md, "Stop 23").
+    let settings = |recipe| {
+        let mut s = line_settings(recipe, 0.0);
+        s.wifi_augment.ap_move_max = 0.0;
+        s
+    };
     let paper = train(&data, Path::new("s"), &settings(Recipe::Paper), &mut silent).unwrap();
     let mut epochs = Vec::new();
     let robust = train(&data, Path::new("s"), &settings(Recipe::Robust), &mut |p| {
@@ -190,11 +196,12 @@ fn the_robust_recipe_survives_vanished_aps_that_break_the_papers() {
 #[test]
 fn moved_aps_take_their_readings_only_from_cells_within_ap_move_m() {
     let data = synthetic::dataset(&line_survey());
-    let still = TrainSettings {
+    let mut still = TrainSettings {
         wifi_members: 1,
         epochs: 3,
         ..line_settings(Recipe::Robust, 0.0)
     };
+    still.wifi_augment.ap_move_max = 0.0;
     let with_moves = |ap_move_m| {
         let mut s = still.clone();
         s.wifi_augment.ap_move_max = 0.3;

@@ -123,10 +123,12 @@ fn every_level_and_seed_is_a_point_and_the_summary_is_their_mean_and_std() {
                 assert_eq!(st["runs"], 2);
             }
         }
-        // Seeds are different test runs: the fading differs, so WiFi's errors do.
+        // Seeds are different test runs: the fading differs, so WiFi's errors do. (The
+        // posterior mean: the argmax over the quick floor's few cells can give two runs the
+        // same RMSE to the last digit.)
         assert_ne!(
-            rmse(&points[0], "wifi"),
-            rmse(&points[1], "wifi"),
+            rmse(&points[0], "wifi_mean"),
+            rmse(&points[1], "wifi_mean"),
             "{name}: seeds 0 and 1"
         );
     }

@@ -177,11 +177,16 @@ impl WifiAugment {
     }
 }
 
-/// The robust recipe's [`WifiAugment::ap_move_max`].
-pub const AP_MOVE_MAX: f64 = 0.0;
-/// The robust recipe's [`WifiAugment::ap_move_m`]: 10 m, about the spacing of the APs of an
-/// enterprise WLAN designed for capacity (an AP every 10–15 m along a corridor; the default
-/// building's 20 APs over 60 m × 30 m), so that a moved AP serves about where a
+/// The robust recipe's [`WifiAugment::ap_move_max`]: up to 30 % of the APs moved (15 % on
+/// average). Chosen on `wivi sweep` days of the default scenario with three training seeds,
+/// never on its test days (BENCHMARKS.md, "Stop 23"): with APs removed, moved or replaced
+/// `double_layer` went from 0.97–1.41 m to 0.93–1.20 m (moves gained most: `wifi` 2.60 →
+/// 2.16 m with four moved), with no AP change it stayed within 0.04 m; on UJI it helped
+/// every month, on a second building too.
+pub const AP_MOVE_MAX: f64 = 0.3;
+/// The robust recipe's [`WifiAugment::ap_move_m`]: 10 m, about the distance between
+/// neighbouring APs of a WLAN planned for capacity (the default building's 20 APs over
+/// 60 m × 30 m are √(1800 m² / 20) ≈ 9.5 m apart), so that a moved AP serves about where a
 /// neighbour did.
 pub const AP_MOVE_M: f64 = 10.0;
 
@@ -196,7 +201,10 @@ impl Default for WifiAugment {
     /// - per-AP offsets of σ = 3 dB: one TPC step (Cisco RRM) or the spread between phone
     ///   models' RSSI (Laoudias et al., IPIN 2013, report 2–5 dB device offsets);
     /// - reading noise of σ = 2 dB and 5 % missed readings: the card's own scan-to-scan
-    ///   spread (the radio model's temporal σ, 2–6 dB) and its misses near sensitivity.
+    ///   spread (the radio model's temporal σ, 2–6 dB) and its misses near sensitivity;
+    /// - up to 30 % of the APs moved up to 10 m ([`AP_MOVE_MAX`], [`AP_MOVE_M`]): the same
+    ///   reorganizations move APs as well as replace them (the default scenario moves one of
+    ///   its six).
     fn default() -> Self {
         WifiAugment {
             ap_vanish_max: 0.5,

@@ -129,7 +129,7 @@ pub struct TrainArgs {
     #[arg(long)]
     pub missed_reading: Option<f64>,
     /// Largest share of APs moved in a training sample: a moved AP's readings are its
-    /// readings at another surveyed cell up to --ap-move-m away [default: robust 0, paper 0].
+    /// readings at another surveyed cell up to --ap-move-m away [default: robust 0.3, paper 0].
     #[arg(long)]
     pub ap_move_max: Option<f64>,
     /// Farthest a moved AP's readings are taken from, metres [default: robust 10, paper 0].

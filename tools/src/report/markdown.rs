@@ -335,8 +335,17 @@ fn training_rows(
     let w = &st.wifi_augment;
     let p = &st.photo_augment;
     let wifi = if w.is_active() {
+        let moved = if w.ap_move_max > 0.0 {
+            format!(
+                ", up to {:.0}% moved (reading what they read at a surveyed point up to {} m away)",
+                100.0 * w.ap_move_max,
+                w.ap_move_m
+            )
+        } else {
+            String::new()
+        };
         format!(
-            "up to {:.0}% of the APs vanish, per-AP offsets σ {} dB, reading noise σ {} dB, {:.0}% of readings missed",
+            "up to {:.0}% of the APs vanish{moved}, per-AP offsets σ {} dB, reading noise σ {} dB, {:.0}% of readings missed",
             100.0 * w.ap_vanish_max, w.ap_offset_db, w.scan_noise_db, 100.0 * w.missed_reading
         )
     } else {
@@ -569,6 +578,28 @@ mod tests {
         assert_eq!(
             calibration_cells(None),
             cells("1 (not calibrated)", "–", "–")
+        );
+    }
+
+    #[test]
+    fn the_augmentation_row_says_how_far_aps_move_only_when_they_do() {
+        let mut st = TrainSettings::default();
+        st.wifi_augment.ap_move_max = 0.0;
+        let still = training_rows(&st, 100, 400, 80, 20);
+        assert!(
+            still.contains("up to 50% of the APs vanish, per-AP"),
+            "{still}"
+        );
+        assert!(!still.contains("moved"), "{still}");
+        st.wifi_augment.ap_move_max = 0.3;
+        st.wifi_augment.ap_move_m = 10.0;
+        let moving = training_rows(&st, 100, 400, 80, 20);
+        assert!(
+            moving.contains(
+                "up to 50% of the APs vanish, up to 30% moved (reading what they read at a \
+                 surveyed point up to 10 m away), per-AP"
+            ),
+            "{moving}"
         );
     }
 
