@@ -391,11 +391,12 @@ mod tests {
         use crate::train::association::ScanGroup;
         let (k, m) = (40, 3);
         // The sample: AP j reads -40 - j. Two donor records of 6 scans: record r, scan i, AP
-        // j reads -(100 * (r + 1) + 10 * i + j) / 10, distinct per record, scan and AP.
+        // j reads -(200 + 300 r + 40 i + j), distinct per record, scan and AP (not levels a
+        // card reads: only where each comes from matters here).
         let sample: Vec<i16> = (0..m * k).map(|i| -40 - (i % k) as i16).collect();
         let donor = |r: usize| -> Vec<i16> {
             (0..6 * k)
-                .map(|i| -((100 * (r + 1) + 10 * (i / k) + i % k) as i16) / 10)
+                .map(|i| -((200 + 300 * r + 40 * (i / k) + i % k) as i16))
                 .collect()
         };
         let aligned = vec![donor(0), donor(1)];
