@@ -171,9 +171,13 @@ impl WifiAugment {
         ap_move_m: 0.0,
     };
 
-    /// Whether anything is perturbed.
+    /// Whether anything is perturbed (a move distance without a share of APs to move moves
+    /// nothing).
     pub fn is_active(&self) -> bool {
-        *self != WifiAugment::NONE
+        WifiAugment {
+            ap_move_m: 0.0,
+            ..*self
+        } != WifiAugment::NONE
     }
 }
 

@@ -448,6 +448,12 @@ mod tests {
         move_aps(&mut v, k, &[], &aligned, &a, &mut r1);
         assert_eq!(v, sample);
         assert_eq!(r1.next_u64(), r2.next_u64());
+        // A distance alone perturbs nothing; a share does.
+        let distance_only = WifiAugment {
+            ap_move_m: 10.0,
+            ..WifiAugment::NONE
+        };
+        assert!(!distance_only.is_active() && a.is_active());
     }
 
     #[test]
