@@ -49,8 +49,9 @@ fn test_months() -> Vec<u32> {
 /// count and input side,
 /// `WIVI_UJI_STANDARDIZE=per-query` or `pooled` the standardization (default: survey statistics),
 /// `WIVI_UJI_M` the scans per query, `WIVI_UJI_SPREAD` the label spread,
-/// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS`, `WIVI_UJI_SEED`, `WIVI_UJI_WIFI_MEMBERS` and
-/// `WIVI_UJI_MEMBER_FOLDS` (`true`: each member holds out its own fold).
+/// `WIVI_UJI_PATIENCE`, `WIVI_UJI_EPOCHS`, `WIVI_UJI_SEED`, `WIVI_UJI_WIFI_MEMBERS`,
+/// `WIVI_UJI_MEMBER_FOLDS` (`true`: each member holds out its own fold) and `WIVI_UJI_VAL`
+/// the share of each point's scan groups held out.
 fn settings() -> TrainSettings {
     let recipe = match std::env::var("WIVI_UJI_RECIPE").as_deref() {
         Ok("paper") => Recipe::Paper,
@@ -86,6 +87,9 @@ fn settings() -> TrainSettings {
     }
     if let Some(v) = env("WIVI_UJI_MEMBER_FOLDS") {
         s.member_folds = v;
+    }
+    if let Some(v) = env("WIVI_UJI_VAL") {
+        s.val_fraction = v;
     }
     s.features.standardize = match std::env::var("WIVI_UJI_STANDARDIZE").as_deref() {
         Ok("per-query") => Standardize::PerQuery,
