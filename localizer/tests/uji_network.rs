@@ -12,9 +12,11 @@
 //! floors apart, as in the README's figure. The data: `$WIVI_UJI_DIR`, or else
 //! `shared/data/uji-longterm` beside the repository root; the test fails without it.
 //!
-//! The settings chosen for this data on months 02 and 03 (BENCHMARKS.md, "Stop 20"; about
-//! 30 minutes): `WIVI_UJI_STANDARDIZE=pooled WIVI_UJI_MAX_APS=128 WIVI_UJI_WIFI_MEMBERS=3`,
-//! and `WIVI_UJI_MONTHS=1,2,3,4` to see the months they were chosen on.
+//! The settings chosen for this data on months 02 and 03 (BENCHMARKS.md, "Stop 20" and
+//! "Stop 24"; about 30–50 minutes): `WIVI_UJI_STANDARDIZE=pooled WIVI_UJI_MAX_APS=128
+//! WIVI_UJI_WIFI_MEMBERS=3 WIVI_UJI_AP_MOVE=0` (moved APs, in the robust recipe since stop
+//! 23, did not help `wifi` there), and `WIVI_UJI_MONTHS=1,2,3,4` to see the months they were
+//! chosen on.
 
 use std::path::Path;
 use std::time::Instant;
