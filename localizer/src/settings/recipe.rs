@@ -185,8 +185,9 @@ impl WifiAugment {
 /// average). Chosen on `wivi sweep` days of the default scenario with three training seeds,
 /// never on its test days (BENCHMARKS.md, "Stop 23"): with APs removed, moved or replaced
 /// `double_layer` went from 0.97–1.41 m to 0.93–1.20 m (moves gained most: `wifi` 2.60 →
-/// 2.16 m with four moved), with no AP change it stayed within 0.04 m; on UJI it helped
-/// every month, on a second building too.
+/// 2.16 m with four moved), with no AP change it stayed within 0.04 m; on UJI with K = 58
+/// it helped every month (with UJI's own settings, `pooled` and K = 128, it did not:
+/// "Stop 24"), on a second building too.
 pub const AP_MOVE_MAX: f64 = 0.3;
 /// The robust recipe's [`WifiAugment::ap_move_m`]: 10 m, about the distance between
 /// neighbouring APs of a WLAN planned for capacity (the default building's 20 APs over
