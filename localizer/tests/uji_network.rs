@@ -17,13 +17,22 @@
 //! WIVI_UJI_WIFI_MEMBERS=3 WIVI_UJI_AP_MOVE=0` (moved APs, in the robust recipe since stop
 //! 23, did not help `wifi` there), and `WIVI_UJI_MONTHS=1,2,3,4` to see the months they were
 //! chosen on.
+//!
+//! `WIVI_UJI_SAVE=DIR` writes the trained model to DIR; `WIVI_UJI_LOAD=DIR` evaluates the
+//! model in DIR instead of training one (seconds instead of tens of minutes, for trying what
+//! is done with a model's output, such as [`tta`]).
 
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 use std::time::Instant;
+use wivi_dataset::Record;
 use wivi_localizer::evaluation::{evaluate, format_table, EvaluationInput};
 use wivi_localizer::features::Standardize;
 use wivi_localizer::import::uji::{self, Split, UjiOptions};
+use wivi_localizer::likelihood::Likelihoods;
 use wivi_localizer::methods::{parse, Fingerprints};
+use wivi_localizer::model::{Model, Predictor};
 use wivi_localizer::train::{train, Progress, Recipe, TrainSettings};
 
 /// The value of the environment variable `name`, if it is set and parses.
@@ -110,6 +119,84 @@ fn settings() -> TrainSettings {
     s
 }
 
+/// `WIVI_UJI_TTA=R[,S[,O]]`, test-time augmentation: each query's `p_w` is the mean over
+/// itself and R − 1 copies in which each heard reading is set to not heard with probability S
+/// (default 0.2) and the others shifted by a per-AP offset drawn from N(0, O²) dB (default
+/// O = 0). Tried at stop 25 and not taken (BENCHMARKS.md).
+fn tta() -> Option<(usize, f64, f64)> {
+    let v = std::env::var("WIVI_UJI_TTA").ok()?;
+    let mut it = v.split(',');
+    let r = it.next()?.trim().parse().ok()?;
+    let s = it.next().and_then(|s| s.trim().parse().ok()).unwrap_or(0.2);
+    let o = it.next().and_then(|s| s.trim().parse().ok()).unwrap_or(0.0);
+    Some((r, s, o))
+}
+
+/// The likelihoods of [`tta`]; copy c of record i is drawn from seed 1000 i + c.
+fn predict_augmented(
+    predictor: &Predictor<'_>,
+    records: &[Record],
+    copies: usize,
+    share: f64,
+    offset_db: f64,
+    not_heard: i16,
+) -> Vec<Likelihoods> {
+    let mut out = predictor.predict_all(records).unwrap();
+    for c in 1..copies {
+        let copy: Vec<Record> = records
+            .iter()
+            .map(|r| {
+                let mut rng = ChaCha8Rng::seed_from_u64((r.id * 1000 + c) as u64);
+                let mut r = r.clone();
+                let k = r.rssi.k;
+                let offsets: Vec<f64> = (0..k)
+                    .map(|_| {
+                        offset_db
+                            * rand_distr::Distribution::<f64>::sample(
+                                &rand_distr::StandardNormal,
+                                &mut rng,
+                            )
+                    })
+                    .collect();
+                for (j, v) in r.rssi.values.iter_mut().enumerate() {
+                    if *v != not_heard {
+                        if rng.random::<f64>() < share {
+                            *v = not_heard;
+                        } else {
+                            *v = (*v as f64 + offsets[j % k]).round().min(-1.0) as i16;
+                        }
+                    }
+                }
+                r
+            })
+            .collect();
+        for (o, l) in out.iter_mut().zip(predictor.predict_all(&copy).unwrap()) {
+            o.p_w.iter_mut().zip(&l.p_w).for_each(|(a, b)| *a += b);
+        }
+    }
+    for o in &mut out {
+        o.p_w.iter_mut().for_each(|a| *a /= copies as f32);
+    }
+    out
+}
+
+/// Prints each epoch's figures.
+fn report(p: &Progress) {
+    if let Progress::Epoch(e) = p {
+        eprintln!(
+            "epoch {}/{}: train loss {:.3} acc {:.3}, val loss {:.3} acc {:.3}{} ({:.0} samples/s)",
+            e.epoch,
+            e.epochs,
+            e.train_loss,
+            e.train_accuracy,
+            e.val_loss.unwrap_or(f64::NAN),
+            e.val_accuracy.unwrap_or(f64::NAN),
+            if e.best { " *" } else { "" },
+            e.samples_per_s
+        );
+    }
+}
+
 #[test]
 #[ignore = "trains a network on the real UJI data: minutes"]
 fn the_wifi_network_on_uji_months_01_and_04() {
@@ -123,24 +210,16 @@ fn the_wifi_network_on_uji_months_01_and_04() {
     let survey = uji::import(&root, &opts(1, Split::Train)).unwrap();
     let s = settings();
     let started = Instant::now();
-    let model = train(&survey, Path::new("uji month 01"), &s, &mut |p| {
-        if let Progress::Epoch(e) = p {
-            eprintln!(
-                "epoch {}/{}: train loss {:.3} acc {:.3}, val loss {:.3} acc {:.3}{} ({:.0} samples/s)",
-                e.epoch,
-                e.epochs,
-                e.train_loss,
-                e.train_accuracy,
-                e.val_loss.unwrap_or(f64::NAN),
-                e.val_accuracy.unwrap_or(f64::NAN),
-                if e.best { " *" } else { "" },
-                e.samples_per_s
-            );
-        }
-    })
-    .unwrap();
+    let load = std::env::var("WIVI_UJI_LOAD").ok();
+    let mut model = match &load {
+        Some(dir) => Model::load(Path::new(dir)).unwrap(),
+        None => train(&survey, Path::new("uji month 01"), &s, &mut report).unwrap(),
+    };
+    if let (None, Ok(dir)) = (&load, std::env::var("WIVI_UJI_SAVE")) {
+        model.save(Path::new(&dir)).unwrap();
+    }
     eprintln!(
-        "trained f_w in {:.0} s: K = {} APs, input side {}, N = {} cells",
+        "f_w trained or loaded in {:.0} s: K = {} APs, input side {}, N = {} cells",
         started.elapsed().as_secs_f64(),
         model.config.k,
         model.config.input_side,
@@ -158,7 +237,17 @@ fn the_wifi_network_on_uji_months_01_and_04() {
         let predictor = model
             .bind(&queries.manifest, Path::new("uji test"))
             .unwrap();
-        let likelihoods = predictor.predict_all(&queries.records).unwrap();
+        let likelihoods = match tta() {
+            Some((copies, share, offset)) => predict_augmented(
+                &predictor,
+                &queries.records,
+                copies,
+                share,
+                offset,
+                queries.manifest.not_heard,
+            ),
+            None => predictor.predict_all(&queries.records).unwrap(),
+        };
         let e = evaluate(
             EvaluationInput {
                 queries: &queries,
