@@ -19,8 +19,8 @@
 //! chosen on.
 //!
 //! `WIVI_UJI_SAVE=DIR` writes the trained model to DIR; `WIVI_UJI_LOAD=DIR` evaluates the
-//! model in DIR instead of training one (seconds instead of tens of minutes, for trying what
-//! is done with a model's output, such as [`tta`]).
+//! model in DIR instead of training one (one to three minutes instead of half an hour, for
+//! trying what is done with a model's output, such as [`tta`]).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
