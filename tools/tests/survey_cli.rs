@@ -45,11 +45,26 @@ fn finished_records(dir: &Path) -> usize {
 /// Starts `wivi survey` of `scenario` into `out` and kills it (SIGKILL) once at least two
 /// records are written, before the dataset is finished; the records written.
 fn interrupted_survey(scenario: &Path, out: &Path) -> usize {
-    interrupted(&["survey"], scenario, out)
+    interrupted(&["survey"], scenario, out, usize::MAX)
 }
 
-/// [`interrupted_survey`] for the command `args` (`["collect", "--day", "day90"]`).
-fn interrupted(args: &[&str], scenario: &Path, out: &Path) -> usize {
+/// [`interrupted_survey`] for the command `args` (`["collect", "--day", "day90"]`), which must
+/// leave fewer than `fewer_than` records. On a loaded machine the poll below can wake too late
+/// (the command finished, or wrote every record before the kill landed); then `out` is
+/// removed and the command started again, up to five times.
+fn interrupted(args: &[&str], scenario: &Path, out: &Path, fewer_than: usize) -> usize {
+    for _ in 0..5 {
+        match kill_after_two_records(args, scenario, out) {
+            Some(n) if n < fewer_than => return n,
+            _ => std::fs::remove_dir_all(out).unwrap(),
+        }
+    }
+    panic!("wivi {args:?} was never killed before it finished, in five tries");
+}
+
+/// One try of [`interrupted`]: the records written when the kill landed, or `None` when the
+/// command finished before it.
+fn kill_after_two_records(args: &[&str], scenario: &Path, out: &Path) -> Option<usize> {
     let mut child = wivi()
         .args(args)
         .args(["--quiet", "--scenario"])
@@ -62,10 +77,9 @@ fn interrupted(args: &[&str], scenario: &Path, out: &Path) -> usize {
         .unwrap();
     let start = Instant::now();
     while finished_records(out) < 2 {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "finished before it could be killed"
-        );
+        if child.try_wait().unwrap().is_some() {
+            return None;
+        }
         assert!(
             start.elapsed() < Duration::from_secs(120),
             "no record written"
@@ -74,8 +88,10 @@ fn interrupted(args: &[&str], scenario: &Path, out: &Path) -> usize {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!(!out.join("manifest.json").exists());
-    finished_records(out)
+    if out.join("manifest.json").exists() {
+        return None;
+    }
+    Some(finished_records(out))
 }
 
 #[test]
@@ -97,8 +113,8 @@ fn a_killed_survey_resumes_to_the_same_bytes_as_an_uninterrupted_one() {
     assert_eq!(records, 7);
 
     // Start again elsewhere, kill it once some records are written but not all.
-    let left = interrupted_survey(&scenario, &cut);
-    assert!(left < records, "killed too late ({left} records)");
+    let left = interrupted(&["survey"], &scenario, &cut, records);
+    assert!((2..records).contains(&left), "{left} records");
     // An interrupted dataset is refused by readers.
     let check = wivi()
         .args(["dataset", "check"])
@@ -293,7 +309,7 @@ fn a_survey_resumed_with_an_edited_scenario_is_refused_not_mixed() {
     );
     // The same for a test run: fewer scans per request.
     let q = tmp.path().join("q");
-    interrupted(&["collect", "--day", "day90"], &scenario, &q);
+    interrupted(&["collect", "--day", "day90"], &scenario, &q, usize::MAX);
     let fewer = tmp.path().join("fewer.toml");
     std::fs::write(
         &fewer,
