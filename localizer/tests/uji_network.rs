@@ -22,8 +22,6 @@
 //! model in DIR instead of training one (one to three minutes instead of half an hour, for
 //! trying what is done with a model's output, such as [`tta`]).
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 use std::time::Instant;
 use wivi_dataset::Record;
@@ -33,6 +31,8 @@ use wivi_localizer::import::uji::{self, Split, UjiOptions};
 use wivi_localizer::likelihood::Likelihoods;
 use wivi_localizer::methods::{parse, Fingerprints};
 use wivi_localizer::model::{Model, Predictor};
+use wivi_localizer::train::augment::{perturb_wifi, sample_key, SampleRng};
+use wivi_localizer::train::recipe::WifiAugment;
 use wivi_localizer::train::{train, Progress, Recipe, TrainSettings};
 
 /// The value of the environment variable `name`, if it is set and parses.
@@ -120,25 +120,30 @@ fn settings() -> TrainSettings {
 }
 
 /// `WIVI_UJI_TTA=R[,S[,O]]`, test-time augmentation: each query's `p_w` is the mean over
-/// itself and R − 1 copies in which each heard reading is set to not heard with probability S
-/// (default 0.2) and the others shifted by a per-AP offset drawn from N(0, O²) dB (default
-/// O = 0). Tried at stop 25 and not taken (BENCHMARKS.md).
-fn tta() -> Option<(usize, f64, f64)> {
+/// itself and R − 1 copies perturbed by the training's WiFi augmentation
+/// ([`perturb_wifi`]: vanished APs, per-AP offsets, scan noise, misses; no moves), with its
+/// largest vanished share and offset σ set to S and O dB when given. Tried at stop 25 and not
+/// taken (BENCHMARKS.md).
+fn tta(s: &TrainSettings) -> Option<(usize, WifiAugment)> {
     let v = std::env::var("WIVI_UJI_TTA").ok()?;
-    let mut it = v.split(',');
-    let r = it.next()?.trim().parse().ok()?;
-    let s = it.next().and_then(|s| s.trim().parse().ok()).unwrap_or(0.2);
-    let o = it.next().and_then(|s| s.trim().parse().ok()).unwrap_or(0.0);
-    Some((r, s, o))
+    let mut it = v.split(',').map(|x| x.trim().parse::<f64>().ok());
+    let copies = it.next()?? as usize;
+    let mut a = s.wifi_augment;
+    if let Some(share) = it.next().flatten() {
+        a.ap_vanish_max = share;
+    }
+    if let Some(offset) = it.next().flatten() {
+        a.ap_offset_db = offset;
+    }
+    Some((copies, a))
 }
 
-/// The likelihoods of [`tta`]; copy c of record i is drawn from seed 1000 i + c.
+/// The likelihoods of [`tta`]; copy c of record i draws from `sample_key(seed, 0, c, i)`.
 fn predict_augmented(
     predictor: &Predictor<'_>,
     records: &[Record],
-    copies: usize,
-    share: f64,
-    offset_db: f64,
+    (copies, augment): (usize, WifiAugment),
+    s: &TrainSettings,
     not_heard: i16,
 ) -> Vec<Likelihoods> {
     let mut out = predictor.predict_all(records).unwrap();
@@ -146,27 +151,10 @@ fn predict_augmented(
         let copy: Vec<Record> = records
             .iter()
             .map(|r| {
-                let mut rng = ChaCha8Rng::seed_from_u64((r.id * 1000 + c) as u64);
+                let mut rng = SampleRng::new(sample_key(s.seed, 0, c as u64, r.id as u64));
                 let mut r = r.clone();
-                let k = r.rssi.k;
-                let offsets: Vec<f64> = (0..k)
-                    .map(|_| {
-                        offset_db
-                            * rand_distr::Distribution::<f64>::sample(
-                                &rand_distr::StandardNormal,
-                                &mut rng,
-                            )
-                    })
-                    .collect();
-                for (j, v) in r.rssi.values.iter_mut().enumerate() {
-                    if *v != not_heard {
-                        if rng.random::<f64>() < share {
-                            *v = not_heard;
-                        } else {
-                            *v = (*v as f64 + offsets[j % k]).round().min(-1.0) as i16;
-                        }
-                    }
-                }
+                let (k, floor) = (r.rssi.k, s.features.floor_dbm);
+                perturb_wifi(&mut r.rssi.values, k, not_heard, floor, &augment, &mut rng);
                 r
             })
             .collect();
@@ -237,13 +225,12 @@ fn the_wifi_network_on_uji_months_01_and_04() {
         let predictor = model
             .bind(&queries.manifest, Path::new("uji test"))
             .unwrap();
-        let likelihoods = match tta() {
-            Some((copies, share, offset)) => predict_augmented(
+        let likelihoods = match tta(&s) {
+            Some(t) => predict_augmented(
                 &predictor,
                 &queries.records,
-                copies,
-                share,
-                offset,
+                t,
+                &s,
                 queries.manifest.not_heard,
             ),
             None => predictor.predict_all(&queries.records).unwrap(),
