@@ -20,7 +20,10 @@
 //!
 //! `WIVI_UJI_SAVE=DIR` writes the trained model to DIR; `WIVI_UJI_LOAD=DIR` evaluates the
 //! model in DIR instead of training one (one to three minutes instead of half an hour, for
-//! trying what is done with a model's output, such as [`tta`]).
+//! trying what is done with a model's output, such as [`tta`]). `WIVI_UJI_LOAD=DIR,DIR…`
+//! pools saved models into one ensemble: `p_w` is the mean over all their `f_w` members
+//! (each model's mean weighted by its member count), so two models trained with other
+//! seeds give the ensemble of a larger `WIVI_UJI_WIFI_MEMBERS` without training it again.
 
 use std::path::Path;
 use std::time::Instant;
@@ -199,10 +202,22 @@ fn the_wifi_network_on_uji_months_01_and_04() {
     let s = settings();
     let started = Instant::now();
     let load = std::env::var("WIVI_UJI_LOAD").ok();
-    let mut model = match &load {
-        Some(dir) => Model::load(Path::new(dir)).unwrap(),
-        None => train(&survey, Path::new("uji month 01"), &s, &mut report).unwrap(),
+    let mut models: Vec<Model> = match &load {
+        Some(dirs) => dirs
+            .split(',')
+            .map(|dir| Model::load(Path::new(dir.trim())).unwrap())
+            .collect(),
+        None => vec![train(&survey, Path::new("uji month 01"), &s, &mut report).unwrap()],
     };
+    let extra = models.split_off(1);
+    let mut model = models.pop().unwrap();
+    for other in &extra {
+        assert_eq!(
+            (&other.config.aps, &other.config.cells),
+            (&model.config.aps, &model.config.cells),
+            "models pooled by WIVI_UJI_LOAD must share their APs and cells"
+        );
+    }
     if let (None, Ok(dir)) = (&load, std::env::var("WIVI_UJI_SAVE")) {
         model.save(Path::new(&dir)).unwrap();
     }
@@ -225,9 +240,9 @@ fn the_wifi_network_on_uji_months_01_and_04() {
         let predictor = model
             .bind(&queries.manifest, Path::new("uji test"))
             .unwrap();
-        let likelihoods = match tta(&s) {
+        let predict = |predictor: &Predictor<'_>| match tta(&s) {
             Some(t) => predict_augmented(
-                &predictor,
+                predictor,
                 &queries.records,
                 t,
                 &s,
@@ -235,6 +250,25 @@ fn the_wifi_network_on_uji_months_01_and_04() {
             ),
             None => predictor.predict_all(&queries.records).unwrap(),
         };
+        let mut likelihoods = predict(&predictor);
+        if !extra.is_empty() {
+            let members = |m: &Model| m.config.training.wifi_members as f32;
+            let mut total = members(&model);
+            likelihoods
+                .iter_mut()
+                .for_each(|l| l.p_w.iter_mut().for_each(|a| *a *= total));
+            for other in &extra {
+                let bound = other.bind(&queries.manifest, Path::new("uji test")).unwrap();
+                let w = members(other);
+                for (l, o) in likelihoods.iter_mut().zip(predict(&bound)) {
+                    l.p_w.iter_mut().zip(&o.p_w).for_each(|(a, b)| *a += w * b);
+                }
+                total += w;
+            }
+            likelihoods
+                .iter_mut()
+                .for_each(|l| l.p_w.iter_mut().for_each(|a| *a /= total));
+        }
         let e = evaluate(
             EvaluationInput {
                 queries: &queries,

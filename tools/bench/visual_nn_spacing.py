@@ -1,0 +1,193 @@
+#!/usr/bin/python3
+"""visual_nn with a denser survey: how the pixel match's far requests (issue 13, "requests off
+by more than 5 m") change when the survey points stand closer together, on the test datasets
+of a finished `wivi run`.
+
+Takes RUN, the output directory of `wivi run` (its `survey/` and `test/DAY/` datasets, and the
+scenario and scene copies the survey kept), writes into OUT a copy of the scene whose
+`[survey]` areas named by `--rooms` have their `spacing_m` multiplied by `--scale`, surveys
+the survey day again with it (`wivi survey`, 5 scans a point: the radio plays no part here),
+and matches every test request of RUN with `visual_nn`'s rule against the run's own survey
+and against the denser one: 8 x 8 block means per channel by area averaging (what
+`AreaResampler` does, so the figures for the run's own survey are the report's to the
+centimetre: checked against RUN/results/DAY/metrics.json and printed beside it), summed
+squared differences to the survey photo of the nearest heading, the best survey point's
+position as the estimate. A far request is one more than 5 m off; one is counted as outside
+the designed look-alike stretches unless it and its estimate lie in the same one (`--designed`,
+as in `aliasing_midpoints.py`), and as taken from outside them when the request itself lies
+in none. Needs Debian's python3 with numpy and Pillow; CI does not
+run it.
+
+Usage: tools/bench/visual_nn_spacing.py RUN OUT [--scale 0.5] [--rooms "Corridor A,..."]
+       [--wivi PATH] [--designed X0:X1:Y ...]
+"""
+
+import argparse
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+from PIL import Image
+
+BLOCKS = 8
+FAR_M = 5.0
+
+
+def fail(msg):
+    sys.exit(f"visual_nn_spacing: {msg}")
+
+
+def area_weights(side, blocks):
+    """(blocks, side): the share of each pixel in each block, rows summing to 1."""
+    w = np.zeros((blocks, side))
+    size = side / blocks
+    for b in range(blocks):
+        for p in range(side):
+            w[b, p] = max(0.0, min(p + 1, (b + 1) * size) - max(p, b * size)) / size
+    return w
+
+
+def read(d):
+    """Positions (survey: the cells' designed positions; queries: the recorded poses),
+    photo headings and block thumbnails (records, photos, blocks, blocks, 3) of dataset d."""
+    manifest = json.load(open(os.path.join(d, "manifest.json")))
+    records = json.load(open(os.path.join(d, "records.json")))
+    side = manifest["image"]["width"]
+    w = area_weights(side, BLOCKS)
+    cells = manifest.get("cells") or []
+    pos, yaw, thumbs = [], [], []
+    for r in records:
+        if r["image_file"] is None:
+            fail(f"{d}/records.json: record {r['id']} has no photos")
+        a = np.asarray(Image.open(os.path.join(d, r["image_file"])).convert("RGB"), dtype=np.float64) / 255
+        n = len(r["photo_yaw_rad"])
+        photos = a.reshape(side, n, side, 3).transpose(1, 0, 2, 3)
+        thumbs.append(np.einsum("ip,spqc,jq->sijc", w, photos, w))
+        if manifest["kind"] == "survey" and r.get("cell") is not None:
+            c = cells[r["cell"]]
+            pos.append((c["x_m"], c["y_m"]))
+        else:
+            pos.append((r["pose"]["x_m"], r["pose"]["y_m"]))
+        yaw.append(np.asarray(r["photo_yaw_rad"]))
+    return np.asarray(pos), yaw, thumbs
+
+
+def match(survey, queries):
+    """visual_nn's estimate for every query: the position of the nearest photo ring."""
+    sp, sy, st = survey
+    out = []
+    for qy, qt in zip(queries[1], queries[2]):
+        best, at = None, None
+        for p, y, t in zip(sp, sy, st):
+            d = 0.0
+            for k, h in enumerate(qy):
+                j = int(np.argmin(np.abs((y - h + math.pi) % (2 * math.pi) - math.pi)))
+                d += float(((qt[k] - t[j]) ** 2).sum())
+            if best is None or d < best:
+                best, at = d, p
+        out.append(at)
+    return np.asarray(out)
+
+
+def denser_scene(run, out, scale, rooms):
+    survey = os.path.join(run, "survey")
+    text = open(os.path.join(survey, "scene.toml")).read()
+    start = text.find("[survey]")
+    if start < 0:
+        fail(f"{survey}/scene.toml: no [survey] table")
+    n = 0
+
+    def denser(m):
+        nonlocal n
+        body = m.group(0)
+        room = re.search(r'room\s*=\s*"([^"]*)"', body)
+        if rooms and (room is None or room.group(1) not in rooms):
+            return body
+        n += 1
+        return re.sub(r"spacing_m\s*=\s*([0-9.]+)", lambda g: f"spacing_m = {float(g.group(1)) * scale:g}", body)
+
+    dense = text[:start] + re.sub(r"\{[^{}]*spacing_m[^{}]*\}", denser, text[start:])
+    if n == 0:
+        fail(f"{survey}/scene.toml: no [survey] area with spacing_m matches --rooms")
+    scene = os.path.join(out, "scene.toml")
+    open(scene, "w").write(dense)
+    sc = open(os.path.join(survey, "scenario.toml")).read()
+    sc = re.sub(r"(?m)^scene\s*=.*$", 'scene = "scene.toml"', sc)
+    sc = re.sub(r"(?m)^scans_per_point\s*=.*$", "scans_per_point = 5", sc)
+    path = os.path.join(out, "scenario.toml")
+    open(path, "w").write(sc)
+    return path
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("run")
+    ap.add_argument("out")
+    ap.add_argument("--scale", type=float, default=0.5)
+    ap.add_argument("--rooms", default="Corridor A,Corridor B,Corridor C")
+    ap.add_argument("--wivi", default="target/release/wivi")
+    ap.add_argument("--designed", nargs="*", default=["27:52:20.5", "44:54:9.5"])
+    a = ap.parse_args()
+    if not (a.scale > 0):
+        fail(f"--scale must be a positive number, is {a.scale}")
+    rooms = [r.strip() for r in a.rooms.split(",") if r.strip()]
+    designed = [tuple(float(v) for v in s.split(":")) for s in a.designed]
+    os.makedirs(a.out, exist_ok=True)
+    scenario = denser_scene(a.run, a.out, a.scale, rooms)
+    dense_dir = os.path.join(a.out, "survey")
+    if not os.path.exists(os.path.join(dense_dir, "manifest.json")):
+        subprocess.run([a.wivi, "survey", "--scenario", scenario, "--out", dense_dir, "--quiet"], check=True)
+
+    def stretch(p):
+        for i, (x0, x1, y) in enumerate(designed):
+            if abs(p[1] - y) < 1.6 and x0 <= p[0] <= x1:
+                return i
+        return None
+
+    surveys = {"the run's survey": read(os.path.join(a.run, "survey")), f"spacing x {a.scale:g}": read(dense_dir)}
+    report = {"run": a.run, "scale": a.scale, "rooms": rooms, "days": {}}
+    test_root = os.path.join(a.run, "test")
+    for day in sorted(os.listdir(test_root)):
+        queries = read(os.path.join(test_root, day))
+        metrics = json.load(open(os.path.join(a.run, "results", day, "metrics.json")))
+        reported = metrics.get("methods", {}).get("visual_nn")
+        report["days"][day] = {}
+        for name, survey in surveys.items():
+            est = match(survey, queries)
+            err = np.hypot(*(est - queries[0]).T)
+            far = [i for i in range(len(err)) if err[i] > FAR_M]
+            outside = [i for i in far if stretch(queries[0][i]) is None or stretch(queries[0][i]) != stretch(est[i])]
+            row = {
+                "survey_points": len(survey[0]),
+                "rmse_m": round(float(np.sqrt((err**2).mean())), 3),
+                "within_2m": round(float((err <= 2.0).mean()), 4),
+                "far": len(far),
+                "far_outside_designed": len(outside),
+                "far_truth_outside_designed": sum(1 for i in far if stretch(queries[0][i]) is None),
+                "outside": [
+                    {"truth": [round(float(v), 2) for v in queries[0][i]], "estimate": [round(float(v), 2) for v in est[i]]}
+                    for i in outside
+                ],
+            }
+            report["days"][day][name] = row
+            check = ""
+            if name == "the run's survey" and reported is not None:
+                check = f" (report: {reported['rmse_m']:.2f} m)"
+            print(
+                f"{day}, {name} ({row['survey_points']} points): visual_nn RMSE {row['rmse_m']:.2f} m{check}, "
+                f"{100 * row['within_2m']:.0f} % within 2 m, {row['far']} of {len(err)} off by more than "
+                f"{FAR_M:g} m, {row['far_outside_designed']} of them outside the designed stretches "
+                f"({row['far_truth_outside_designed']} taken from outside them)"
+            )
+    path = os.path.join(a.out, "visual_nn_spacing.json")
+    with open(path + ".tmp", "w") as f:
+        json.dump(report, f, indent=1)
+    os.replace(path + ".tmp", path)
+
+
+if __name__ == "__main__":
+    main()
