@@ -258,7 +258,9 @@ fn the_wifi_network_on_uji_months_01_and_04() {
                 .iter_mut()
                 .for_each(|l| l.p_w.iter_mut().for_each(|a| *a *= total));
             for other in &extra {
-                let bound = other.bind(&queries.manifest, Path::new("uji test")).unwrap();
+                let bound = other
+                    .bind(&queries.manifest, Path::new("uji test"))
+                    .unwrap();
                 let w = members(other);
                 for (l, o) in likelihoods.iter_mut().zip(predict(&bound)) {
                     l.p_w.iter_mut().zip(&o.p_w).for_each(|(a, b)| *a += w * b);
