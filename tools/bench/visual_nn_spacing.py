@@ -6,7 +6,9 @@ of a finished `wivi run`.
 Takes RUN, the output directory of `wivi run` (its `survey/` and `test/DAY/` datasets, and the
 scenario and scene copies the survey kept), writes into OUT a copy of the scene whose
 `[survey]` areas named by `--rooms` have their `spacing_m` multiplied by `--scale`, surveys
-the survey day again with it (`wivi survey`, 5 scans a point: the radio plays no part here),
+the survey day again with it (`wivi survey`, the scenario's own settings, so that the
+photos are taken at the moments a run's survey would take them, the people walking where
+they would be),
 and matches every test request of RUN with `visual_nn`'s rule against the run's own survey
 and against the denser one: 8 x 8 block means per channel by area averaging (what
 `AreaResampler` does, so the figures for the run's own survey are the report's to the
@@ -117,7 +119,6 @@ def denser_scene(run, out, scale, rooms):
     open(scene, "w").write(dense)
     sc = open(os.path.join(survey, "scenario.toml")).read()
     sc = re.sub(r"(?m)^scene\s*=.*$", 'scene = "scene.toml"', sc)
-    sc = re.sub(r"(?m)^scans_per_point\s*=.*$", "scans_per_point = 5", sc)
     path = os.path.join(out, "scenario.toml")
     open(path, "w").write(sc)
     return path
