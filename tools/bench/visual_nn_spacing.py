@@ -135,6 +135,9 @@ def main():
     a = ap.parse_args()
     if not (a.scale > 0):
         fail(f"--scale must be a positive number, is {a.scale}")
+    for need in ["survey/manifest.json", "survey/scene.toml", "survey/scenario.toml", "test", "results"]:
+        if not os.path.exists(os.path.join(a.run, need)):
+            fail(f"{a.run}: no {need}; RUN must be the output directory of a finished `wivi run`")
     rooms = [r.strip() for r in a.rooms.split(",") if r.strip()]
     designed = [tuple(float(v) for v in s.split(":")) for s in a.designed]
     os.makedirs(a.out, exist_ok=True)
