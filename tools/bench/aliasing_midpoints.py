@@ -14,6 +14,13 @@ with the two across. Needs Debian's python3 with numpy and Pillow (python3-numpy
 python3-pil); CI does not run it.
 
 Usage: tools/bench/aliasing_midpoints.py SCENARIO OUT [--wivi PATH] [--designed X0:X1:Y ...]
+       [--normalize none|median]
+
+`--normalize median` divides each request photo's distances to the survey points by their
+median over the survey points before summing over the photos, so that a photo whose
+thumbnail differs from every survey point's by a lot (a wall a metre away, which changes
+fast as the robot moves) weighs no more than one that tells places apart more gently (a view
+along a corridor): a baseline that trusts some photos more, without naming which.
 
 A `--designed` stretch (x from X0 to X1 m along y = Y, within 1.6 m) is a look-alike stretch
 designed on purpose: a request in one matched to a point in the same one is not counted as
@@ -112,6 +119,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--wivi", default="target/release/wivi")
     ap.add_argument("--designed", nargs="*", default=["27:52:20.5", "44:54:9.5"])
+    ap.add_argument("--normalize", choices=["none", "median"], default="none")
     a = ap.parse_args()
     designed = [tuple(float(v) for v in s.split(":")) for s in a.designed]
     os.makedirs(a.out, exist_ok=True)
@@ -136,7 +144,10 @@ def main():
     for name, photos in [("all four photos", [0, 1, 2, 3]), ("along (0 and 180 deg)", [0, 2]), ("across (90 and 270 deg)", [1, 3])]:
         far, outside = 0, []
         for i in range(len(mid)):
-            s = sum(((ring[:, nearest_heading(my[i, k]), :] - mid[i, k]) ** 2).sum(-1) for k in photos)
+            per = [((ring[:, nearest_heading(my[i, k]), :] - mid[i, k]) ** 2).sum(-1) for k in photos]
+            if a.normalize == "median":
+                per = [d / np.median(d) for d in per]
+            s = sum(per)
             j = int(np.argmin(s))
             if np.hypot(*(rp[j] - mp[i])) > FAR_M:
                 far += 1

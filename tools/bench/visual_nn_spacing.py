@@ -21,7 +21,11 @@ in none. Needs Debian's python3 with numpy and Pillow; CI does not
 run it.
 
 Usage: tools/bench/visual_nn_spacing.py RUN OUT [--scale 0.5] [--rooms "Corridor A,..."]
-       [--wivi PATH] [--designed X0:X1:Y ...]
+       [--wivi PATH] [--designed X0:X1:Y ...] [--normalize none|median]
+
+`--normalize median` matches as `aliasing_midpoints.py --normalize median` does (each query
+photo's distances divided by their median over the survey points): not what `visual_nn`
+does, so the check against the report holds only without it.
 """
 
 import argparse
@@ -78,20 +82,21 @@ def read(d):
     return np.asarray(pos), yaw, thumbs
 
 
-def match(survey, queries):
-    """visual_nn's estimate for every query: the position of the nearest photo ring."""
+def match(survey, queries, normalize):
+    """visual_nn's estimate for every query: the position of the nearest photo ring (with
+    `normalize == "median"`, each query photo's distances divided by their median over the
+    survey points before they are summed)."""
     sp, sy, st = survey
     out = []
     for qy, qt in zip(queries[1], queries[2]):
-        best, at = None, None
-        for p, y, t in zip(sp, sy, st):
-            d = 0.0
+        per = np.zeros((len(qy), len(sp)))
+        for i, (y, t) in enumerate(zip(sy, st)):
             for k, h in enumerate(qy):
                 j = int(np.argmin(np.abs((y - h + math.pi) % (2 * math.pi) - math.pi)))
-                d += float(((qt[k] - t[j]) ** 2).sum())
-            if best is None or d < best:
-                best, at = d, p
-        out.append(at)
+                per[k, i] = float(((qt[k] - t[j]) ** 2).sum())
+        if normalize == "median":
+            per /= np.median(per, axis=1, keepdims=True)
+        out.append(sp[int(np.argmin(per.sum(axis=0)))])
     return np.asarray(out)
 
 
@@ -132,6 +137,7 @@ def main():
     ap.add_argument("--rooms", default="Corridor A,Corridor B,Corridor C")
     ap.add_argument("--wivi", default="target/release/wivi")
     ap.add_argument("--designed", nargs="*", default=["27:52:20.5", "44:54:9.5"])
+    ap.add_argument("--normalize", choices=["none", "median"], default="none")
     a = ap.parse_args()
     if not (a.scale > 0):
         fail(f"--scale must be a positive number, is {a.scale}")
@@ -153,7 +159,7 @@ def main():
         return None
 
     surveys = {"the run's survey": read(os.path.join(a.run, "survey")), f"spacing x {a.scale:g}": read(dense_dir)}
-    report = {"run": a.run, "scale": a.scale, "rooms": rooms, "days": {}}
+    report = {"run": a.run, "scale": a.scale, "rooms": rooms, "normalize": a.normalize, "days": {}}
     test_root = os.path.join(a.run, "test")
     for day in sorted(os.listdir(test_root)):
         queries = read(os.path.join(test_root, day))
@@ -161,7 +167,7 @@ def main():
         reported = metrics.get("methods", {}).get("visual_nn")
         report["days"][day] = {}
         for name, survey in surveys.items():
-            est = match(survey, queries)
+            est = match(survey, queries, a.normalize)
             err = np.hypot(*(est - queries[0]).T)
             far = [i for i in range(len(err)) if err[i] > FAR_M]
             outside = [i for i in far if stretch(queries[0][i]) is None or stretch(queries[0][i]) != stretch(est[i])]
@@ -179,7 +185,7 @@ def main():
             }
             report["days"][day][name] = row
             check = ""
-            if name == "the run's survey" and reported is not None:
+            if name == "the run's survey" and reported is not None and a.normalize == "none":
                 check = f" (report: {reported['rmse_m']:.2f} m)"
             print(
                 f"{day}, {name} ({row['survey_points']} points): visual_nn RMSE {row['rmse_m']:.2f} m{check}, "
