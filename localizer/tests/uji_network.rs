@@ -235,42 +235,39 @@ fn the_wifi_network_on_uji_months_01_and_04() {
         .map(|n| parse(n).unwrap())
         .collect();
     let mut wifi_rmse_m = Vec::new();
+    let augment = tta(&s);
     for month in test_months() {
         let queries = uji::import(&root, &opts(month, Split::Test)).unwrap();
-        let predictor = model
-            .bind(&queries.manifest, Path::new("uji test"))
-            .unwrap();
-        let predict = |predictor: &Predictor<'_>| match tta(&s) {
-            Some(t) => predict_augmented(
-                predictor,
-                &queries.records,
-                t,
-                &s,
-                queries.manifest.not_heard,
-            ),
-            None => predictor.predict_all(&queries.records).unwrap(),
-        };
-        let mut likelihoods = predict(&predictor);
-        if !extra.is_empty() {
-            let members = |m: &Model| m.config.training.wifi_members as f32;
-            let mut total = members(&model);
-            likelihoods
-                .iter_mut()
-                .for_each(|l| l.p_w.iter_mut().for_each(|a| *a *= total));
-            for other in &extra {
-                let bound = other
-                    .bind(&queries.manifest, Path::new("uji test"))
-                    .unwrap();
-                let w = members(other);
-                for (l, o) in likelihoods.iter_mut().zip(predict(&bound)) {
-                    l.p_w.iter_mut().zip(&o.p_w).for_each(|(a, b)| *a += w * b);
+        // p_w of every pooled model, weighted by its member count: the mean over all members.
+        let mut likelihoods: Option<Vec<Likelihoods>> = None;
+        let mut members = 0.0;
+        for m in std::iter::once(&model).chain(&extra) {
+            let predictor = m.bind(&queries.manifest, Path::new("uji test")).unwrap();
+            let p = match augment {
+                Some(t) => predict_augmented(
+                    &predictor,
+                    &queries.records,
+                    t,
+                    &s,
+                    queries.manifest.not_heard,
+                ),
+                None => predictor.predict_all(&queries.records).unwrap(),
+            };
+            let w = m.config.training.wifi_members as f32;
+            members += w;
+            match &mut likelihoods {
+                None => likelihoods = Some(p),
+                Some(mean) => {
+                    for (l, o) in mean.iter_mut().zip(&p) {
+                        l.p_w
+                            .iter_mut()
+                            .zip(&o.p_w)
+                            .for_each(|(a, b)| *a += w / members * (b - *a));
+                    }
                 }
-                total += w;
             }
-            likelihoods
-                .iter_mut()
-                .for_each(|l| l.p_w.iter_mut().for_each(|a| *a /= total));
         }
+        let likelihoods = likelihoods.unwrap();
         let e = evaluate(
             EvaluationInput {
                 queries: &queries,

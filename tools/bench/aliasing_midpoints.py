@@ -6,12 +6,12 @@ than 5 m away, and which of a request's photos do it (issue 13's "requests off b
 Records two surveys of SCENARIO's survey day with `wivi survey` into OUT: `ring` (the
 scenario's survey points, 100 photos each) and `mid` (4 photos, a quarter turn apart, at
 points moved half a spacing along each survey area: every area's `margin_m` plus half its
-`spacing_m`). Each `mid` point's photos are matched as `visual_nn` matches a request (8 x 8
-block means per channel, summed squared differences to the ring photo of the nearest
-heading, the nearest ring in total) with all four photos, with the two that face along the
-first survey heading and its opposite (along the corridors of the default building), and
-with the two across. Needs Debian's python3 with numpy and Pillow (python3-numpy,
-python3-pil); CI does not run it.
+`spacing_m`). Each `mid` point's photos are matched as `visual_nn` matches a request
+(`visual_nn_rule.py`: 8 x 8 block means per channel, summed squared differences to the ring
+photo of the nearest heading, the nearest ring in total) with all four photos, with the two
+that face along the first survey heading and its opposite (along the corridors of the
+default building), and with the two across. Needs Debian's python3 with numpy and Pillow
+(python3-numpy, python3-pil); CI does not run it.
 
 Usage: tools/bench/aliasing_midpoints.py SCENARIO OUT [--wivi PATH] [--designed X0:X1:Y ...]
        [--normalize none|median]
@@ -28,7 +28,6 @@ outside (default: the default building's, 27:52:20.5 and 44:54:9.5).
 """
 
 import argparse
-import json
 import os
 import re
 import subprocess
@@ -36,11 +35,8 @@ import sys
 import tomllib
 
 import numpy as np
-from PIL import Image
 
-SIDE = 58
-BLOCKS = 8
-FAR_M = 5.0
+from visual_nn_rule import FAR_M, match, read, stretch
 
 
 def fail(msg):
@@ -90,29 +86,6 @@ def copies(scenario, out):
     return paths
 
 
-def thumbnails(d):
-    """Block means of every photo of the dataset `d`: (points, photos, 3 * 64), positions, yaws."""
-    records = json.load(open(os.path.join(d, "records.json")))
-    th, pos, yaw = [], [], []
-    edges = [round(k * SIDE / BLOCKS) for k in range(BLOCKS + 1)]
-    for r in records:
-        im = np.asarray(Image.open(os.path.join(d, r["image_file"])).convert("RGB"), dtype=np.float32) / 255
-        n = im.shape[1] // SIDE
-        ph = im.reshape(SIDE, n, SIDE, 3).transpose(1, 0, 2, 3)
-        t = np.stack(
-            [
-                np.stack([ph[:, edges[a] : edges[a + 1], edges[b] : edges[b + 1]].mean(axis=(1, 2)) for b in range(BLOCKS)], 1)
-                for a in range(BLOCKS)
-            ],
-            1,
-        )
-        # visual_nn's layout: channel planes.
-        th.append(t.transpose(0, 3, 1, 2).reshape(n, -1))
-        pos.append((r["pose"]["x_m"], r["pose"]["y_m"]))
-        yaw.append(np.asarray(r["photo_yaw_rad"]))
-    return np.stack(th), np.asarray(pos), np.stack(yaw)
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("scenario")
@@ -128,33 +101,18 @@ def main():
         d = os.path.join(a.out, kind)
         if not os.path.exists(os.path.join(d, "manifest.json")):
             subprocess.run([a.wivi, "survey", "--scenario", p, "--out", d, "--quiet"], check=True)
-    ring, rp, ry = thumbnails(os.path.join(a.out, "ring"))
-    mid, mp, my = thumbnails(os.path.join(a.out, "mid"))
-
-    def stretch(p):
-        for i, (x0, x1, y) in enumerate(designed):
-            if abs(p[1] - y) < 1.6 and x0 <= p[0] <= x1:
-                return i
-        return None
-
-    def nearest_heading(y):
-        g = np.abs((ry[0] - y + np.pi) % (2 * np.pi) - np.pi)
-        return int(np.argmin(g))
-
+    ring = read(os.path.join(a.out, "ring"))
+    mid = read(os.path.join(a.out, "mid"))
+    mp = mid[0]
     for name, photos in [("all four photos", [0, 1, 2, 3]), ("along (0 and 180 deg)", [0, 2]), ("across (90 and 270 deg)", [1, 3])]:
-        far, outside = 0, []
-        for i in range(len(mid)):
-            per = [((ring[:, nearest_heading(my[i, k]), :] - mid[i, k]) ** 2).sum(-1) for k in photos]
-            if a.normalize == "median":
-                per = [d / np.median(d) for d in per]
-            s = sum(per)
-            j = int(np.argmin(s))
-            if np.hypot(*(rp[j] - mp[i])) > FAR_M:
-                far += 1
-                si = stretch(mp[i])
-                if si is None or si != stretch(rp[j]):
-                    outside.append(f"({mp[i][0]:.1f}, {mp[i][1]:.1f}) -> ({rp[j][0]:.1f}, {rp[j][1]:.1f})")
-        print(f"{name}: {len(mid)} requests, {far} off by more than {FAR_M:g} m, {len(outside)} of them outside the designed stretches")
+        est = match(ring, mid, a.normalize, photos)
+        far = [i for i in range(len(mp)) if np.hypot(*(est[i] - mp[i])) > FAR_M]
+        outside = [
+            f"({mp[i][0]:.1f}, {mp[i][1]:.1f}) -> ({est[i][0]:.1f}, {est[i][1]:.1f})"
+            for i in far
+            if stretch(mp[i], designed) is None or stretch(mp[i], designed) != stretch(est[i], designed)
+        ]
+        print(f"{name}: {len(mp)} requests, {len(far)} off by more than {FAR_M:g} m, {len(outside)} of them outside the designed stretches")
         if name.startswith("all"):
             for o in outside:
                 print("   ", o)

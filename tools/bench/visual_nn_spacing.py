@@ -8,16 +8,13 @@ scenario and scene copies the survey kept), writes into OUT a copy of the scene 
 `[survey]` areas named by `--rooms` have their `spacing_m` multiplied by `--scale`, surveys
 the survey day again with it (`wivi survey`, the scenario's own settings, so that the
 photos are taken at the moments a run's survey would take them, the people walking where
-they would be),
-and matches every test request of RUN with `visual_nn`'s rule against the run's own survey
-and against the denser one: 8 x 8 block means per channel by area averaging (what
-`AreaResampler` does, so the figures for the run's own survey are the report's to the
-centimetre: checked against RUN/results/DAY/metrics.json and printed beside it), summed
-squared differences to the survey photo of the nearest heading, the best survey point's
-position as the estimate. A far request is one more than 5 m off; one is counted as outside
-the designed look-alike stretches unless it and its estimate lie in the same one (`--designed`,
-as in `aliasing_midpoints.py`), and as taken from outside them when the request itself lies
-in none. Needs Debian's python3 with numpy and Pillow; CI does not
+they would be), and matches every test request of RUN with `visual_nn`'s rule
+(`visual_nn_rule.py`, whose figures for the run's own survey are the report's to the
+centimetre: checked against RUN/results/DAY/metrics.json and printed beside it) against the
+run's own survey and against the denser one. A far request is one more than 5 m off; one is
+counted as outside the designed look-alike stretches unless it and its estimate lie in the
+same one (`--designed`, as in `aliasing_midpoints.py`), and as taken from outside them when
+the request itself lies in none. Needs Debian's python3 with numpy and Pillow; CI does not
 run it.
 
 Usage: tools/bench/visual_nn_spacing.py RUN OUT [--scale 0.5] [--rooms "Corridor A,..."]
@@ -30,74 +27,18 @@ does, so the check against the report holds only without it.
 
 import argparse
 import json
-import math
 import os
 import re
 import subprocess
 import sys
 
 import numpy as np
-from PIL import Image
 
-BLOCKS = 8
-FAR_M = 5.0
+from visual_nn_rule import FAR_M, match, read, stretch
 
 
 def fail(msg):
     sys.exit(f"visual_nn_spacing: {msg}")
-
-
-def area_weights(side, blocks):
-    """(blocks, side): the share of each pixel in each block, rows summing to 1."""
-    w = np.zeros((blocks, side))
-    size = side / blocks
-    for b in range(blocks):
-        for p in range(side):
-            w[b, p] = max(0.0, min(p + 1, (b + 1) * size) - max(p, b * size)) / size
-    return w
-
-
-def read(d):
-    """Positions (survey: the cells' designed positions; queries: the recorded poses),
-    photo headings and block thumbnails (records, photos, blocks, blocks, 3) of dataset d."""
-    manifest = json.load(open(os.path.join(d, "manifest.json")))
-    records = json.load(open(os.path.join(d, "records.json")))
-    side = manifest["image"]["width"]
-    w = area_weights(side, BLOCKS)
-    cells = manifest.get("cells") or []
-    pos, yaw, thumbs = [], [], []
-    for r in records:
-        if r["image_file"] is None:
-            fail(f"{d}/records.json: record {r['id']} has no photos")
-        a = np.asarray(Image.open(os.path.join(d, r["image_file"])).convert("RGB"), dtype=np.float64) / 255
-        n = len(r["photo_yaw_rad"])
-        photos = a.reshape(side, n, side, 3).transpose(1, 0, 2, 3)
-        thumbs.append(np.einsum("ip,spqc,jq->sijc", w, photos, w))
-        if manifest["kind"] == "survey" and r.get("cell") is not None:
-            c = cells[r["cell"]]
-            pos.append((c["x_m"], c["y_m"]))
-        else:
-            pos.append((r["pose"]["x_m"], r["pose"]["y_m"]))
-        yaw.append(np.asarray(r["photo_yaw_rad"]))
-    return np.asarray(pos), yaw, thumbs
-
-
-def match(survey, queries, normalize):
-    """visual_nn's estimate for every query: the position of the nearest photo ring (with
-    `normalize == "median"`, each query photo's distances divided by their median over the
-    survey points before they are summed)."""
-    sp, sy, st = survey
-    out = []
-    for qy, qt in zip(queries[1], queries[2]):
-        per = np.zeros((len(qy), len(sp)))
-        for i, (y, t) in enumerate(zip(sy, st)):
-            for k, h in enumerate(qy):
-                j = int(np.argmin(np.abs((y - h + math.pi) % (2 * math.pi) - math.pi)))
-                per[k, i] = float(((qt[k] - t[j]) ** 2).sum())
-        if normalize == "median":
-            per /= np.median(per, axis=1, keepdims=True)
-        out.append(sp[int(np.argmin(per.sum(axis=0)))])
-    return np.asarray(out)
 
 
 def denser_scene(run, out, scale, rooms):
@@ -152,12 +93,6 @@ def main():
     if not os.path.exists(os.path.join(dense_dir, "manifest.json")):
         subprocess.run([a.wivi, "survey", "--scenario", scenario, "--out", dense_dir, "--quiet"], check=True)
 
-    def stretch(p):
-        for i, (x0, x1, y) in enumerate(designed):
-            if abs(p[1] - y) < 1.6 and x0 <= p[0] <= x1:
-                return i
-        return None
-
     surveys = {"the run's survey": read(os.path.join(a.run, "survey")), f"spacing x {a.scale:g}": read(dense_dir)}
     report = {"run": a.run, "scale": a.scale, "rooms": rooms, "normalize": a.normalize, "days": {}}
     test_root = os.path.join(a.run, "test")
@@ -170,14 +105,15 @@ def main():
             est = match(survey, queries, a.normalize)
             err = np.hypot(*(est - queries[0]).T)
             far = [i for i in range(len(err)) if err[i] > FAR_M]
-            outside = [i for i in far if stretch(queries[0][i]) is None or stretch(queries[0][i]) != stretch(est[i])]
+            at = [stretch(p, designed) for p in queries[0]]
+            outside = [i for i in far if at[i] is None or at[i] != stretch(est[i], designed)]
             row = {
                 "survey_points": len(survey[0]),
                 "rmse_m": round(float(np.sqrt((err**2).mean())), 3),
                 "within_2m": round(float((err <= 2.0).mean()), 4),
                 "far": len(far),
                 "far_outside_designed": len(outside),
-                "far_truth_outside_designed": sum(1 for i in far if stretch(queries[0][i]) is None),
+                "far_truth_outside_designed": sum(1 for i in far if at[i] is None),
                 "outside": [
                     {"truth": [round(float(v), 2) for v in queries[0][i]], "estimate": [round(float(v), 2) for v in est[i]]}
                     for i in outside
